@@ -1,0 +1,68 @@
+# sharprgb: `make demo` runs the main job end to end, `make test` the test suite.
+# Both set themselves up on a fresh Debian machine: Debian packages (checked, installed when
+# root), a virtual environment in .venv, and the pinned Python packages of pyproject.toml.
+
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.sharprgb-installed
+DEBIAN_PACKAGES := python3-venv libegl1 libgl1 libgl1-mesa-dri
+OUT := out
+export PYOPENGL_PLATFORM := egl
+
+.PHONY: demo test artifacts bench lint setup debian-packages clean
+
+demo: setup
+	$(BIN)/sharprgb validate --out $(OUT)/validation
+	$(BIN)/sharprgb palette --materials colorchecker --materials gold --materials silver \
+	    --materials copper --illuminant A --illuminant FL2 --illuminant D65 \
+	    --space sharp --space srgb --space acescg --format all --out-dir $(OUT)/palettes
+	@echo "results under $(OUT)/: open $(OUT)/validation/report.html"
+
+test: setup
+	$(BIN)/ruff check python tests benchmarks
+	$(BIN)/python -m pytest
+
+# Regenerate every committed artifact (OCIO configs, LUTs, docs pictures); a test fails when
+# the committed ones are stale.
+artifacts: setup
+	$(BIN)/sharprgb ocio build
+	$(BIN)/sharprgb luts build
+	$(BIN)/python -m sharprgb.docs_figures
+
+bench: setup
+	$(BIN)/python benchmarks/prefilter.py
+	$(BIN)/python benchmarks/palettes.py
+	$(BIN)/python benchmarks/convert.py
+	$(BIN)/python benchmarks/render.py
+
+lint: setup
+	$(BIN)/ruff check python tests benchmarks
+
+setup: debian-packages $(STAMP)
+
+debian-packages:
+	@missing=""; \
+	for p in $(DEBIAN_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing Debian packages:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	  else \
+	    echo "missing Debian packages:$$missing"; \
+	    echo "run: sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 10))' || \
+	  { echo "sharprgb needs Python >= 3.10 (found $$($(PYTHON) --version))"; exit 1; }
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+clean:
+	rm -rf $(OUT) .pytest_cache .ruff_cache

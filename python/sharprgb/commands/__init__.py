@@ -1,0 +1,1 @@
+"""Sub-commands of the ``sharprgb`` command, one module each."""

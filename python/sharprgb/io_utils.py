@@ -1,0 +1,68 @@
+"""Writing files so that nothing half-written is ever left behind."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO
+
+from sharprgb.errors import SharpRGBError
+
+__all__ = ["atomic_write", "atomic_path", "ensure_writable_dir"]
+
+
+def ensure_writable_dir(folder: str | Path) -> Path:
+    """Create ``folder`` if needed and check it can be written; raise :class:`SharpRGBError`."""
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise SharpRGBError(f"cannot create output folder {folder}: {error.strerror}") from None
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise SharpRGBError(f"output folder {folder} is not writable")
+    return folder
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; on success rename it to ``path``, else delete it.
+
+    Use for writers that want a file name (OpenImageIO, MaterialX, usd-core).  ``suffix``
+    defaults to the target's own, since some writers choose the format from it.
+    """
+    path = Path(path)
+    ensure_writable_dir(path.parent if str(path.parent) else Path("."))
+    handle, temp = tempfile.mkstemp(
+        prefix=f".{path.stem}.", suffix=suffix if suffix is not None else path.suffix,
+        dir=path.parent,
+    )
+    os.close(handle)
+    temp_path = Path(temp)
+    try:
+        yield temp_path
+        os.replace(temp_path, path)
+    finally:
+        if temp_path.exists():
+            temp_path.unlink()
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | Path, mode: str = "w", encoding: str | None = "utf-8") -> Iterator[IO]:
+    """Open a temporary file beside ``path`` for writing; rename it to ``path`` on success.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "p.csv"
+    >>> with atomic_write(target) as f:
+    ...     _ = f.write("name,r,g,b\\n")
+    >>> target.read_text()
+    'name,r,g,b\\n'
+    """
+    with atomic_path(path) as temp:
+        kwargs = {} if "b" in mode else {"encoding": encoding, "newline": ""}
+        with open(temp, mode, **kwargs) as handle:
+            yield handle
