@@ -93,8 +93,11 @@ def test_fluorescent_is_brought_up_never_down(colorchecker):
     naive = (colorchecker.values[:, ::2] * down.values) @ cmfs10.values
     naive /= (down.values @ cmfs10.values[:, 1])
     white = colour.XYZ_to_xy(white_XYZ("FL2"))
-    de = colour.delta_E(colour.XYZ_to_Lab(ours, white), colour.XYZ_to_Lab(naive, white), method="CIE 2000")
-    assert de.max() > 1.0  # the coarse grid really is wrong, so the policy matters
+    coarse_white = colour.XYZ_to_xy((down.values @ cmfs10.values) / (down.values @ cmfs10.values[:, 1]))
+    de = colour.delta_E(colour.XYZ_to_Lab(ours, white), colour.XYZ_to_Lab(naive, coarse_white),
+                        method="CIE 2000")
+    # Measured: max 3.6, median 1.1 (docs/spectral.md). The coarse grid really is wrong.
+    assert 3.0 < de.max() < 4.5 and np.median(de) > 0.8
 
 
 def test_leading_shapes(colorchecker):
