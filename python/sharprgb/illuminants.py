@@ -1,4 +1,4 @@
-"""Light sources by name: every illuminant colour-science ships, blackbodies, CIE daylight, files."""
+"""Light sources by name: colour-science's illuminants, blackbodies, CIE daylight, files."""
 
 from __future__ import annotations
 
@@ -43,7 +43,9 @@ ALIASES: dict[str, str] = {
 SPIKY_PREFIXES = ("FL", "HP")
 
 _BLACKBODY = re.compile(r"^(?:blackbody|planck|bb)[-_ ]?(\d+(?:\.\d+)?)\s*k?$", re.IGNORECASE)
-_DAYLIGHT = re.compile(r"^(?:daylight|cie[-_ ]?daylight|d)[-_ ]?(\d{4,5}(?:\.\d+)?)\s*k?$", re.IGNORECASE)
+_DAYLIGHT = re.compile(
+    r"^(?:daylight|cie[-_ ]?daylight|d)[-_ ]?(\d{4,5}(?:\.\d+)?)\s*k?$", re.IGNORECASE
+)
 _KELVIN = re.compile(r"^(\d{3,5}(?:\.\d+)?)\s*k$", re.IGNORECASE)
 
 
@@ -99,7 +101,9 @@ def blackbody(temperature: float) -> Illuminant:
         raise UnknownNameError("illuminant", f"blackbody-{temperature:g}K", ["blackbody-2856K"])
     sd = colour.sd_blackbody(temperature, colour.SpectralShape(360, 830, 1))
     return Illuminant(
-        f"blackbody-{temperature:g}K", sd.wavelengths, sd.values,
+        f"blackbody-{temperature:g}K",
+        sd.wavelengths,
+        sd.values,
         f"Planckian radiator at {temperature:g} K (colour.sd_blackbody)",
     )
 
@@ -111,7 +115,9 @@ def cie_daylight(cct: float) -> Illuminant:
     xy = colour.temperature.CCT_to_xy_CIE_D(cct)
     sd = colour.sd_CIE_illuminant_D_series(xy)
     return Illuminant(
-        f"daylight-{cct:g}K", sd.wavelengths, sd.values,
+        f"daylight-{cct:g}K",
+        sd.wavelengths,
+        sd.values,
         f"CIE daylight at {cct:g} K (colour.sd_CIE_illuminant_D_series)",
     )
 
@@ -120,7 +126,9 @@ def cie_daylight(cct: float) -> Illuminant:
 def _shipped(name: str) -> Illuminant:
     sd = colour.SDS_ILLUMINANTS[name]
     return Illuminant(
-        name, np.array(sd.wavelengths), np.array(sd.values),
+        name,
+        np.array(sd.wavelengths),
+        np.array(sd.values),
         f"colour-science SDS_ILLUMINANTS['{name}']",
         spiky=name.startswith(SPIKY_PREFIXES),
     )
@@ -130,14 +138,15 @@ def _from_file(path: Path) -> Illuminant:
     from sharprgb.readers import read_illuminant_spectrum
 
     spectra = read_illuminant_spectrum(path)
-    power = spectra.values[0]
-    if not np.all(np.isfinite(power)) or np.any(power < 0) or not np.any(power > 0):
-        raise InputError(path, "illuminant power must be finite, non-negative and not all zero")
+    power = spectra.values[0]  # checked finite, non-negative, not all zero by the reader
     steps = np.diff(spectra.wavelengths)
     spiky = bool(np.max(np.abs(np.diff(power))) > 0.25 * np.max(power)) and steps.min() <= 5
     return Illuminant(
-        spectra.names[0] if spectra.names else path.stem, spectra.wavelengths, power,
-        f"measured: {path}", spiky=spiky,
+        spectra.names[0] if spectra.names else path.stem,
+        spectra.wavelengths,
+        power,
+        f"measured: {path}",
+        spiky=spiky,
     )
 
 

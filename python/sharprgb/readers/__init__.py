@@ -1,0 +1,135 @@
+"""Read measured spectra from the files people bring: CSV, CGATS.17, X-Rite, Argyll, Ocean Optics.
+
+:func:`read_spectra` reads reflectances, :func:`read_illuminant_spectrum` one emission spectrum.
+Both detect the dialect from the content, never the file name, and raise
+:class:`sharprgb.errors.InputError` naming file, line and field for anything malformed.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from sharprgb.errors import InputError
+from sharprgb.readers.cgats import IDENTIFIERS, parse_cgats
+from sharprgb.readers.common import Parsed, finish
+from sharprgb.readers.delimited import parse_delimited
+from sharprgb.readers.oceanoptics import BEGIN_MARK, parse_oceanoptics
+from sharprgb.spectra import SpectralSet
+
+__all__ = ["read_illuminant_spectrum", "read_spectra"]
+
+_CGATS_MARKERS = {"BEGIN_DATA_FORMAT", "BEGIN_DATA", "END_DATA", "NUMBER_OF_FIELDS",
+                  "NUMBER_OF_SETS"}
+_LINE_BREAK = re.compile(r"\r\n|\r|\n")
+
+
+def _decode(data: bytes) -> tuple[str, str | None]:
+    """Text of ``data``: UTF-8 (with or without BOM), UTF-16 with a BOM, else Latin-1."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        try:
+            return data.decode("utf-16"), "decoded as UTF-16"
+        except UnicodeDecodeError:
+            pass
+    try:
+        return data.decode("utf-8-sig"), None
+    except UnicodeDecodeError:
+        return data.decode("latin-1"), "not UTF-8: decoded as Latin-1"
+
+
+def _parse(path: str | Path) -> Parsed:
+    source = str(path)
+    try:
+        data = Path(path).read_bytes()
+    except OSError as error:
+        raise InputError(source, f"cannot read the file: {error.strerror or error}") from None
+    text, decoding = _decode(data)
+    lines = _LINE_BREAK.split(text)
+    tokens = [line.split(None, 1)[0] for line in lines if line.strip()]
+    if not tokens:
+        raise InputError(source, "the file is empty")
+    if tokens[0].rstrip() in IDENTIFIERS or _CGATS_MARKERS.intersection(tokens):
+        parsed = parse_cgats(lines, source)
+    elif any(line.startswith(BEGIN_MARK) for line in lines):
+        parsed = parse_oceanoptics(lines, source)
+    else:
+        parsed = parse_delimited(lines, source)
+    if decoding:
+        parsed.notes.append(decoding)
+    return parsed
+
+
+def read_spectra(path: str | Path) -> SpectralSet:
+    """Read reflectance spectra from a CSV, CGATS.17, X-Rite/ColorPort or ArgyllCMS file.
+
+    Parameters
+    ----------
+    path
+        The file. Its dialect is detected from the content: CGATS-family files (``CGATS.17``,
+        ``CTI3``, ``SPECT`` or X-Rite exports with ``BEGIN_DATA_FORMAT``), Ocean Optics
+        SpectraSuite text, else delimited text (see :mod:`sharprgb.readers.delimited`).
+
+    Returns
+    -------
+    SpectralSet
+        Reflectances as fractions. If any value exceeds 1.5 the file is taken to be in percent
+        and divided by 100; ``notes`` says so, and names the dialect and fields used. ``lines``
+        holds each sample's line (the header line for one-column-per-spectrum CSV).
+
+    Raises
+    ------
+    InputError
+        Naming file, line and field, for anything malformed: a truncated file, a wrong
+        ``NUMBER_OF_FIELDS`` or ``NUMBER_OF_SETS``, a row with the wrong number of fields, a
+        non-number, unsorted or duplicate wavelengths, NaN, a value outside [0, 1.5] (after
+        percent scaling), a range that misses 400-700 nm, duplicate sample names.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "tiles.csv"
+    >>> _ = path.write_text("wavelength,white tile,grey tile\\n400,90,50\\n700,92,51\\n")
+    >>> spectra = read_spectra(path)
+    >>> spectra.names, spectra.values[0].tolist()
+    (('white tile', 'grey tile'), [0.9, 0.92])
+    >>> spectra.notes[-1]
+    'values read as percent (largest value 92 > 1.5): divided by 100'
+    """
+    return finish(_parse(path), "reflectance")
+
+
+def read_illuminant_spectrum(path: str | Path) -> SpectralSet:
+    """Read one emission spectrum (relative spectral power) from a CSV, CGATS or Argyll .sp file.
+
+    Parameters
+    ----------
+    path
+        The file, in any dialect :func:`read_spectra` reads; it must hold exactly one spectrum
+        (one value column in a CSV, one set in CGATS).
+
+    Returns
+    -------
+    SpectralSet
+        One spectrum, values as written (no percent scaling, no cap): finite, non-negative and
+        not zero everywhere, on wavelengths that cover 400-700 nm.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_spectra`, and when the file holds more than one spectrum.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "lamp.csv"
+    >>> _ = path.write_text("nm;power\\n380;10,5\\n550;100\\n780;180,25\\n")
+    >>> lamp = read_illuminant_spectrum(path)
+    >>> lamp.names, lamp.values[0].tolist()
+    (('power',), [10.5, 100.0, 180.25])
+    """
+    parsed = _parse(path)
+    if len(parsed.names) != 1:
+        raise InputError(parsed.path, f"expected one spectrum, found {len(parsed.names)} "
+                         f"({', '.join(parsed.names[:4])}{'…' if len(parsed.names) > 4 else ''})",
+                         line=parsed.name_lines[1] if len(parsed.names) > 1 else None)
+    return finish(parsed, "power")
