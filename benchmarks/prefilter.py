@@ -48,7 +48,7 @@ def main() -> None:
     ours = best_of(lambda: prefilter.apply(spectra))
 
     subset = spectra[: args.colour_spectra]
-    msds = colour.MultiSpectralDistributions(dict(zip(wavelengths, subset.T)))
+    msds = colour.MultiSpectralDistributions(dict(zip(wavelengths, subset.T, strict=False)))
     cmfs = colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"]
     illuminant = colour.SDS_ILLUMINANTS["FL2"]
     shape = colour.SpectralShape(360, 830, 1)
@@ -60,15 +60,18 @@ def main() -> None:
         )
 
     colour_time = best_of(colour_run, repeats=1) * args.spectra / args.colour_spectra
-    check = np.abs(colour_run() @ np.array(prefilter.space.matrix_from_XYZ_D65).T
-                   - prefilter.apply(subset)).max()
+    check = np.abs(
+        colour_run() @ np.array(prefilter.space.matrix_from_XYZ_D65).T - prefilter.apply(subset)
+    ).max()
 
     n = args.spectra
     print(f"spectra: {n:,} x {wavelengths.size} bands (FL2, sharp); build {build * 1e3:.1f} ms")
     print(f"bare numpy product : {bare:8.3f} s  {n / bare / 1e6:8.1f} M spectra/s")
     print(f"sharprgb prefilter : {ours:8.3f} s  {n / ours / 1e6:8.1f} M spectra/s")
-    print(f"colour.msds_to_XYZ : {colour_time:8.3f} s  (measured on {args.colour_spectra:,}, "
-          f"scaled; same 1 nm integration, max |diff| {check:.1e})")
+    print(
+        f"colour.msds_to_XYZ : {colour_time:8.3f} s  (measured on {args.colour_spectra:,}, "
+        f"scaled; same 1 nm integration, max |diff| {check:.1e})"
+    )
     print(f"ratio vs bare product : {bare / ours:6.2f}x  (target >= 0.8x)")
     print(f"ratio vs colour       : {colour_time / ours:6.1f}x  (target >= 10x)")
 

@@ -9,8 +9,9 @@ from sharprgb.cli import main
 
 
 def test_module_entry_point_shows_help():
-    result = subprocess.run([sys.executable, "-m", "sharprgb", "--help"], capture_output=True,
-                            text=True, check=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "sharprgb", "--help"], capture_output=True, text=True, check=True
+    )
     assert "Sharp" in result.stdout and "palette" in result.stdout
 
 

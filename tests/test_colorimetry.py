@@ -26,15 +26,21 @@ CMFS = {
 def colour_reference(sd_set, illuminant: str, observer: str = "1931") -> np.ndarray:
     """colour-science's integration on the same 1 nm grid (Y of the white = 1)."""
     sds = colour.SDS_COLOURCHECKERS["ColorChecker N Ohta"]
-    return np.array(
-        [
-            colour.sd_to_XYZ(
-                sds[name], CMFS[observer], colour.SDS_ILLUMINANTS[illuminant],
-                method="Integration", shape=SHAPE_1NM,
-            )
-            for name in sd_set.names
-        ]
-    ) / 100
+    return (
+        np.array(
+            [
+                colour.sd_to_XYZ(
+                    sds[name],
+                    CMFS[observer],
+                    colour.SDS_ILLUMINANTS[illuminant],
+                    method="Integration",
+                    shape=SHAPE_1NM,
+                )
+                for name in sd_set.names
+            ]
+        )
+        / 100
+    )
 
 
 @pytest.mark.parametrize("illuminant", ["D65", "A", "FL2"])
@@ -43,7 +49,9 @@ def test_colorchecker_xyz_matches_colour_science(colorchecker, illuminant, obser
     # Same interpolators (Sprague for reflectances, linear for illuminants) and the same
     # 1 nm grid: agreement to rounding, 1e-12 absolute on Y = 1 scale.
     ours = colorchecker.values @ tristimulus_weights(illuminant, colorchecker.wavelengths, observer)
-    np.testing.assert_allclose(ours, colour_reference(colorchecker, illuminant, observer), atol=1e-12)
+    np.testing.assert_allclose(
+        ours, colour_reference(colorchecker, illuminant, observer), atol=1e-12
+    )
 
 
 def test_white_has_unit_luminance():
@@ -61,12 +69,15 @@ def test_mgf_luminous_reflectance_matches_the_spec():
     # MGF's printed rd is Y under illuminant E of cspec/100 (1931 2°).
     mgf = load_materials("mgf")
     printed = {
-        "beige_paint": 0.5078, "mottled_carpet": 0.1245, "reddish_cloth": 0.321,
-        "burgundy_formica": 0.0402, "speckled_grey_formica": 0.555,
+        "beige_paint": 0.5078,
+        "mottled_carpet": 0.1245,
+        "reddish_cloth": 0.321,
+        "burgundy_formica": 0.0402,
+        "speckled_grey_formica": 0.555,
     }
     sds = colour.SpectralShape(400, 700, 10)
     for name, rd in printed.items():
-        sd = colour.SpectralDistribution(dict(zip(mgf.wavelengths, mgf.get(name))))
+        sd = colour.SpectralDistribution(dict(zip(mgf.wavelengths, mgf.get(name), strict=False)))
         Y = colour.sd_to_XYZ(sd, CMFS["1931"], colour.SDS_ILLUMINANTS["E"], shape=sds)[1] / 100
         assert Y == pytest.approx(rd, abs=6e-4)
 
@@ -82,8 +93,10 @@ def test_fluorescent_is_brought_up_never_down(colorchecker):
     # A 10 nm reflectance under FL2 is integrated at 1 nm, and equals the 5 nm-native result:
     # resampling FL2 down to the reflectance's 10 nm grid would be far off.
     coarse = colorchecker.wavelengths[::2]
-    assert np.array_equal(integration_wavelengths(coarse, colour.SDS_ILLUMINANTS["FL2"].wavelengths),
-                          INTEGRATION_WAVELENGTHS)
+    assert np.array_equal(
+        integration_wavelengths(coarse, colour.SDS_ILLUMINANTS["FL2"].wavelengths),
+        INTEGRATION_WAVELENGTHS,
+    )
     report = grid_report("FL2", coarse)
     assert "@1 nm" in report and "FL2" in report and "linear" in report
     fl2 = colour.SDS_ILLUMINANTS["FL2"]
@@ -91,11 +104,14 @@ def test_fluorescent_is_brought_up_never_down(colorchecker):
     ours = colorchecker.values[:, ::2] @ tristimulus_weights("FL2", coarse)
     cmfs10 = CMFS["1931"].copy().align(colour.SpectralShape(380, 780, 10))
     naive = (colorchecker.values[:, ::2] * down.values) @ cmfs10.values
-    naive /= (down.values @ cmfs10.values[:, 1])
+    naive /= down.values @ cmfs10.values[:, 1]
     white = colour.XYZ_to_xy(white_XYZ("FL2"))
-    coarse_white = colour.XYZ_to_xy((down.values @ cmfs10.values) / (down.values @ cmfs10.values[:, 1]))
-    de = colour.delta_E(colour.XYZ_to_Lab(ours, white), colour.XYZ_to_Lab(naive, coarse_white),
-                        method="CIE 2000")
+    coarse_white = colour.XYZ_to_xy(
+        (down.values @ cmfs10.values) / (down.values @ cmfs10.values[:, 1])
+    )
+    de = colour.delta_E(
+        colour.XYZ_to_Lab(ours, white), colour.XYZ_to_Lab(naive, coarse_white), method="CIE 2000"
+    )
     # Measured: max 3.6, median 1.1 (docs/spectral.md). The coarse grid really is wrong.
     assert 3.0 < de.max() < 4.5 and np.median(de) > 0.8
 

@@ -13,8 +13,16 @@ from sharprgb.metals import fresnel_conductor, get_metal, normal_incidence_refle
 
 @pytest.mark.parametrize(
     ("alias", "name"),
-    [("F2", "FL2"), ("tungsten", "A"), ("cool-white", "FL2"), ("cool white", "FL2"),
-     ("fl11", "FL11"), ("F3.4", "FL3.4"), ("led-b1", "LED-B1"), ("d65", "D65")],
+    [
+        ("F2", "FL2"),
+        ("tungsten", "A"),
+        ("cool-white", "FL2"),
+        ("cool white", "FL2"),
+        ("fl11", "FL11"),
+        ("F3.4", "FL3.4"),
+        ("led-b1", "LED-B1"),
+        ("d65", "D65"),
+    ],
 )
 def test_aliases(alias, name):
     assert get_illuminant(alias).name == name
@@ -22,8 +30,22 @@ def test_aliases(alias, name):
 
 def test_every_shipped_illuminant_loads():
     names = shipped_illuminant_names()
-    assert {"A", "B", "C", "D50", "D55", "D65", "D75", "E", "FL1", "FL12", "FL3.15", "HP5",
-            "LED-B5", "LED-V2"} <= set(names)
+    assert {
+        "A",
+        "B",
+        "C",
+        "D50",
+        "D55",
+        "D65",
+        "D75",
+        "E",
+        "FL1",
+        "FL12",
+        "FL3.15",
+        "HP5",
+        "LED-B5",
+        "LED-V2",
+    } <= set(names)
     for name in names:
         ill = get_illuminant(name)
         np.testing.assert_array_equal(ill.power, colour.SDS_ILLUMINANTS[name].values)
@@ -51,8 +73,9 @@ def test_blackbody_and_daylight_by_cct():
 
 def test_fresnel_normal_incidence_closed_form():
     n, k = np.array([0.18, 1.5, 2.0]), np.array([3.0, 0.0, 1.0])
-    np.testing.assert_allclose(fresnel_conductor(n, k, 1.0), normal_incidence_reflectance(n, k),
-                               rtol=1e-14)
+    np.testing.assert_allclose(
+        fresnel_conductor(n, k, 1.0), normal_incidence_reflectance(n, k), rtol=1e-14
+    )
     np.testing.assert_allclose(fresnel_conductor(n, k, 0.0), 1.0, atol=1e-12)
 
 

@@ -33,8 +33,10 @@ def test_von_kries_maps_dominant_white_to_display_white(illuminant, cat):
 
 
 @pytest.mark.parametrize("illuminant", ["A", "FL2", "LED-B1"])
-@pytest.mark.parametrize(("cat", "colour_name"), [("sharp", "Sharp"), ("bradford", "Bradford"),
-                                                  ("cat02", "CAT02"), ("cat16", "CAT16")])
+@pytest.mark.parametrize(
+    ("cat", "colour_name"),
+    [("sharp", "Sharp"), ("bradford", "Bradford"), ("cat02", "CAT02"), ("cat16", "CAT16")],
+)
 def test_adaptation_equals_colour_science(illuminant, cat, colour_name):
     expected = colour.adaptation.matrix_chromatic_adaptation_VonKries(
         white_XYZ(illuminant), display_white_XYZ("D65"), transform=colour_name
@@ -58,7 +60,9 @@ def test_sharp_e_white_is_sharp_of_display_white():
 
 def test_display_white_d50():
     wl = np.arange(380.0, 781.0, 5.0)
-    XYZ = COLOR_SPACES["srgb"].to_XYZ(prefilter_reflectances(np.ones(wl.size), wl, "A", "srgb", "D50"))
+    XYZ = COLOR_SPACES["srgb"].to_XYZ(
+        prefilter_reflectances(np.ones(wl.size), wl, "A", "srgb", "D50")
+    )
     np.testing.assert_allclose(colour.XYZ_to_xy(XYZ), [0.3457, 0.3585], atol=1e-12)
 
 
@@ -75,21 +79,30 @@ def test_exactness_identity_every_patch_every_illuminant(colorchecker, space):
             np.testing.assert_allclose(light, 1.0, atol=1e-12)
         shown = (materials * light) @ display_matrix(space, "prefiltered", illuminant).T
         # Independent reference: colour-science's integration and its von Kries.
-        reference = colour.msds_to_XYZ(
-            colour.MultiSpectralDistributions(
-                dict(zip(colorchecker.wavelengths, colorchecker.values.T))
-            ),
-            colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"],
-            colour.SDS_ILLUMINANTS[illuminant],
-            method="Integration",
-            shape=colour.SpectralShape(360, 830, 1),
-        ) / 100
-        reference = colour.chromatic_adaptation(
-            reference, white_XYZ(illuminant), display_white_XYZ("D65"),
-            method="Von Kries", transform="Sharp",
+        reference = (
+            colour.msds_to_XYZ(
+                colour.MultiSpectralDistributions(
+                    dict(zip(colorchecker.wavelengths, colorchecker.values.T, strict=False))
+                ),
+                colour.MSDS_CMFS["CIE 1931 2 Degree Standard Observer"],
+                colour.SDS_ILLUMINANTS[illuminant],
+                method="Integration",
+                shape=colour.SpectralShape(360, 830, 1),
+            )
+            / 100
         )
-        de = colour.delta_E(colour.XYZ_to_Lab(shown, white_xy),
-                            colour.XYZ_to_Lab(reference, white_xy), method="CIE 2000")
+        reference = colour.chromatic_adaptation(
+            reference,
+            white_XYZ(illuminant),
+            display_white_XYZ("D65"),
+            method="Von Kries",
+            transform="Sharp",
+        )
+        de = colour.delta_E(
+            colour.XYZ_to_Lab(shown, white_xy),
+            colour.XYZ_to_Lab(reference, white_xy),
+            method="CIE 2000",
+        )
         worst = max(worst, float(de.max()))
     assert worst < 1e-6
 
@@ -114,7 +127,9 @@ def test_secondary_light_keeps_its_adapted_color():
 
 def test_naive_is_exact_for_white_and_wrong_for_colors(colorchecker):
     wl = colorchecker.wavelengths
-    white = naive_reflectance_colors(np.ones(wl.size), wl, "srgb") * naive_light_color("FL2", "srgb")
+    white = naive_reflectance_colors(np.ones(wl.size), wl, "srgb") * naive_light_color(
+        "FL2", "srgb"
+    )
     shown = display_matrix("srgb", "naive", "FL2") @ white
     np.testing.assert_allclose(shown, display_white_XYZ("D65"), atol=1e-12)
     de = delta_E_naive(colorchecker.values, wl, "FL2", "srgb")
@@ -126,8 +141,9 @@ def test_naive_is_exact_for_white_and_wrong_for_colors(colorchecker):
 def test_any_leading_shape_and_nan(colorchecker):
     prefilter = Prefilter.build(colorchecker.wavelengths, "A", "sharp")
     cube = colorchecker.values.reshape(2, 3, 4, -1)
-    np.testing.assert_allclose(prefilter.apply(cube).reshape(24, 3),
-                               prefilter.apply(colorchecker.values), atol=1e-15)
+    np.testing.assert_allclose(
+        prefilter.apply(cube).reshape(24, 3), prefilter.apply(colorchecker.values), atol=1e-15
+    )
     bad = colorchecker.values[:2].copy()
     bad[1, 10] = np.nan
     out = prefilter.apply(bad)

@@ -6,6 +6,7 @@ import colour
 import numpy as np
 import pytest
 
+from sharprgb.errors import UnknownNameError
 from sharprgb.spaces import (
     CAT_SHARP,
     COLOR_SPACES,
@@ -13,7 +14,6 @@ from sharprgb.spaces import (
     XYZ_D65,
     get_space,
 )
-from sharprgb.errors import UnknownNameError
 
 PAPER_SHARP = np.array(
     [[1.2694, -0.0988, -0.1706], [-0.8364, 1.8006, 0.0357], [0.0297, -0.0315, 1.0018]]
@@ -22,13 +22,18 @@ PAPER_SHARP = np.array(
 
 def test_sharp_matrix_is_the_papers():
     np.testing.assert_array_equal(CAT_SHARP, PAPER_SHARP)
-    np.testing.assert_array_equal(CAT_SHARP, colour.adaptation.CHROMATIC_ADAPTATION_TRANSFORMS["Sharp"])
+    np.testing.assert_array_equal(
+        CAT_SHARP, colour.adaptation.CHROMATIC_ADAPTATION_TRANSFORMS["Sharp"]
+    )
 
 
 def test_d65_normalised_sharp_matrix():
     # Closed form from the OCIO notes: diag(1 / (M @ XYZ_D65)) @ M, printed to 6 digits.
-    printed = [[1.376831, -0.107162, -0.185038], [-0.800767, 1.72389, 0.034179],
-               [0.02731, -0.028965, 0.921179]]
+    printed = [
+        [1.376831, -0.107162, -0.185038],
+        [-0.800767, 1.72389, 0.034179],
+        [0.02731, -0.028965, 0.921179],
+    ]
     np.testing.assert_allclose(MATRIX_XYZ_D65_TO_SHARP, printed, atol=3e-4)
     np.testing.assert_allclose(MATRIX_XYZ_D65_TO_SHARP @ XYZ_D65, 1.0, atol=1e-15)
 
@@ -56,7 +61,8 @@ def test_sharp_e_is_colour_science_sharp_rgb():
     space = COLOR_SPACES["sharp-e"]
     # colour derives its matrix from primaries rounded to 4 decimals: agreement to 2e-4.
     np.testing.assert_allclose(
-        space.matrix_from_XYZ_D65, colour.models.RGB_COLOURSPACE_SHARP_RGB.matrix_XYZ_to_RGB,
+        space.matrix_from_XYZ_D65,
+        colour.models.RGB_COLOURSPACE_SHARP_RGB.matrix_XYZ_to_RGB,
         atol=2e-4,
     )
     np.testing.assert_allclose(space.from_XYZ(XYZ_D65), [0.922, 1.044, 1.088], atol=1e-3)

@@ -52,7 +52,7 @@ OBSERVERS = {
 
 
 def observer_name(observer: str) -> str:
-    """Return colour-science's name of ``observer`` (``"1931"``, ``"2"``, ``"1964"``, ``"10"``...)."""
+    """Return colour-science's name of ``observer``: ``"1931"``, ``"2"``, ``"1964"``, ``"10"``."""
     text = str(observer).strip().lower()
     if text in ("1931", "2", "2deg", "cie1931") or "1931" in text:
         return OBSERVERS["1931"]
@@ -85,9 +85,7 @@ def get_cmfs(observer: str = "1931", wavelengths: np.ndarray | None = None) -> n
 
 def integration_wavelengths(*input_wavelengths: np.ndarray) -> np.ndarray:
     """The grid that integration uses for these inputs: 1 nm, or finer if an input is finer."""
-    finest = min(
-        [1.0] + [float(np.min(np.diff(w))) for w in input_wavelengths if len(w) > 1]
-    )
+    finest = min([1.0] + [float(np.min(np.diff(w))) for w in input_wavelengths if len(w) > 1])
     if finest >= 1.0:
         return INTEGRATION_WAVELENGTHS
     step = max(finest, 0.1)
@@ -135,9 +133,7 @@ def _resampling_cached(
     return matrix
 
 
-def resampling_matrix(
-    source: np.ndarray, target: np.ndarray, method: str = "smooth"
-) -> np.ndarray:
+def resampling_matrix(source: np.ndarray, target: np.ndarray, method: str = "smooth") -> np.ndarray:
     """Linear operator taking samples at ``source`` wavelengths to ``target`` wavelengths.
 
     ``method="smooth"`` (reflectances, observers): Sprague interpolation for uniform data
@@ -249,9 +245,8 @@ def grid_report(illuminant: str | Illuminant, wavelengths: np.ndarray) -> str:
         ends = []
         if wl[0] > grid[0] or wl[-1] < grid[-1]:
             ends.append("ends held constant (CIE 15)")
-        return (
-            f"{label} {wl[0]:g}-{wl[-1]:g} nm @{interval:g} nm interpolated up ({how})"
-            + (f", {ends[0]}" if ends else "")
+        return f"{label} {wl[0]:g}-{wl[-1]:g} nm @{interval:g} nm interpolated up ({how})" + (
+            f", {ends[0]}" if ends else ""
         )
 
     return (

@@ -56,7 +56,10 @@ def _mgf() -> SpectralSet:
     names = lines[1].split(",")[1:]
     table = np.array([[float(v) for v in line.split(",")] for line in lines[2:] if line.strip()])
     return SpectralSet(
-        tuple(names), table[:, 0], table[:, 1:].T / 100.0, f"MGF 1.0 measured materials ({source})",
+        tuple(names),
+        table[:, 0],
+        table[:, 1:].T / 100.0,
+        f"MGF 1.0 measured materials ({source})",
         notes=("MGF cspec values are percent; divided by 100",),
     )
 

@@ -74,7 +74,9 @@ class Metal:
             CubicSpline(self.wavelengths, self.k)(wavelengths),
         )
 
-    def reflectance(self, wavelengths: np.ndarray, cos_theta: np.ndarray | float = 1.0) -> np.ndarray:
+    def reflectance(
+        self, wavelengths: np.ndarray, cos_theta: np.ndarray | float = 1.0
+    ) -> np.ndarray:
         """Unpolarised Fresnel reflectance at ``wavelengths`` for incidence ``cos_theta``.
 
         ``cos_theta`` of shape (...) gives a result of shape (..., bands).
@@ -99,14 +101,19 @@ def read_nk_csv(path, name: str) -> Metal:
             header_seen = True
             continue
         if len(fields) != 3:
-            raise InputError(path, f"expected 3 fields (wavelength_nm,n,k), got {len(fields)}",
-                             line=number)
+            raise InputError(
+                path, f"expected 3 fields (wavelength_nm,n,k), got {len(fields)}", line=number
+            )
         try:
             rows.append([float(f) for f in fields])
         except ValueError:
             bad = next(i for i, f in enumerate(fields) if not _is_number(f))
-            raise InputError(path, f"not a number: {fields[bad]!r}", line=number,
-                             field=("wavelength_nm", "n", "k")[bad]) from None
+            raise InputError(
+                path,
+                f"not a number: {fields[bad]!r}",
+                line=number,
+                field=("wavelength_nm", "n", "k")[bad],
+            ) from None
     if len(rows) < 4:
         raise InputError(path, "an n,k table needs at least 4 rows")
     table = np.array(rows)
@@ -130,7 +137,7 @@ def metal_names() -> list[str]:
 
 @lru_cache(maxsize=16)
 def get_metal(name: str) -> Metal:
-    """Return the shipped metal ``name`` (``gold``, ``silver``, ``copper``, ``Au``, ``gold-mcpeak``).
+    """Return the shipped metal ``name``: gold, silver, copper, Au, gold-mcpeak, ...
 
     Examples
     --------

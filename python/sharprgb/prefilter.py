@@ -144,8 +144,15 @@ class Prefilter:
         else:
             matrix = weights @ (space.matrix_from_XYZ_D65 @ adaptation).T
         return cls(
-            wavelengths, illuminant, space, display_white, cat, observer,
-            weights, adaptation, np.ascontiguousarray(matrix),
+            wavelengths,
+            illuminant,
+            space,
+            display_white,
+            cat,
+            observer,
+            weights,
+            adaptation,
+            np.ascontiguousarray(matrix),
         )
 
     def apply(self, reflectances: np.ndarray) -> np.ndarray:
@@ -247,7 +254,9 @@ def naive_reflectance_colors(
 ) -> np.ndarray:
     """Naive material colors: as under equal-energy light, the perfect reflector at (1, 1, 1)."""
     space_ = get_space(space)
-    XYZ = np.asarray(reflectances, dtype=np.float64) @ tristimulus_weights("E", wavelengths, observer)
+    XYZ = np.asarray(reflectances, dtype=np.float64) @ tristimulus_weights(
+        "E", wavelengths, observer
+    )
     return space_.from_XYZ(XYZ) / _equal_energy_rgb(space_, observer)
 
 
@@ -297,7 +306,7 @@ def display_matrix(
 
 
 def gamut_flags(rgb: np.ndarray, tolerance: float = 1e-9) -> np.ndarray:
-    """Per-color flag: ``""`` in gamut, else ``"negative"``, ``"above-1"`` or both joined by ``+``."""
+    """Per-color flag: ``""`` in gamut, else ``"negative"``, ``"above-1"`` or both (``+``)."""
     rgb = np.asarray(rgb)
     negative = np.any(rgb < -tolerance, axis=-1)
     above = np.any(rgb > 1 + tolerance, axis=-1)

@@ -72,7 +72,9 @@ SHARP_D65_WHITE = CAT_SHARP @ XYZ_D65
 MATRIX_XYZ_D65_TO_SHARP = np.diag(1 / SHARP_D65_WHITE) @ CAT_SHARP
 
 
-def matrix_adaptation(XYZ_source: np.ndarray, XYZ_target: np.ndarray, cone: np.ndarray) -> np.ndarray:
+def matrix_adaptation(
+    XYZ_source: np.ndarray, XYZ_target: np.ndarray, cone: np.ndarray
+) -> np.ndarray:
     """Von Kries adaptation matrix from ``XYZ_source`` white to ``XYZ_target`` white.
 
     ``M^-1 @ diag(M @ target / M @ source) @ M`` for the cone (sharpened) matrix ``cone``.
@@ -162,9 +164,7 @@ def _rgb_space(
     matrix_xyz_to_rgb = np.linalg.inv(native)
     adaptation = None
     if not np.allclose(white_xy, WHITE_D65_XY, atol=1e-5):
-        bradford = matrix_adaptation(
-            XYZ_D65, xy_to_XYZ(white_xy), colour.adaptation.CAT_BRADFORD
-        )
+        bradford = matrix_adaptation(XYZ_D65, xy_to_XYZ(white_xy), colour.adaptation.CAT_BRADFORD)
         matrix_xyz_to_rgb = matrix_xyz_to_rgb @ bradford
         adaptation = "Bradford"
     return ColorSpace(

@@ -106,7 +106,9 @@ def check_reflectances(spectra: SpectralSet) -> SpectralSet:
     for i, name in enumerate(spectra.names):
         if name in seen:
             line = spectra.lines[i] if spectra.lines else None
-            raise InputError(spectra.source, f'duplicate sample name "{name}"', line=line, field=name)
+            raise InputError(
+                spectra.source, f'duplicate sample name "{name}"', line=line, field=name
+            )
         seen[name] = i
     bad = ~np.isfinite(spectra.values) | (spectra.values < 0) | (spectra.values > MAX_REFLECTANCE)
     if np.any(bad):

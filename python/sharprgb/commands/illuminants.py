@@ -18,8 +18,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="list known illuminants with chromaticity and CCT",
         description=(
             "List every illuminant colour-science ships, with its white point (CIE 1931 xy), "
-            "correlated colour temperature (Ohno 2013) and whether it is a line spectrum. Besides these "
-            "names, any command accepts aliases (F2, tungsten, cool-white, tl84 ...), "
+            "correlated colour temperature (Ohno 2013) and whether it is a line spectrum. "
+            "Besides these names, any command accepts aliases (F2, tungsten, cool-white, tl84), "
             "blackbody-<K> / <K>K, daylight-<K>, and the path of a measured spectrum."
         ),
     )
@@ -38,7 +38,9 @@ def run(args: argparse.Namespace) -> int:
         uv = colour.xy_to_UCS_uv(xy)
         cct = colour.temperature.uv_to_CCT(uv, method="Ohno 2013")[0]
         kind = "line spectrum" if illuminant.spiky else "smooth"
-        print(f"{illuminant.name:<40} {xy[0]:7.4f} {xy[1]:7.4f} {float(np.round(cct)):7.0f}  {kind}")
+        print(
+            f"{illuminant.name:<40} {xy[0]:7.4f} {xy[1]:7.4f} {float(np.round(cct)):7.0f}  {kind}"
+        )
     if args.aliases:
         print()
         for alias, target in ALIASES.items():
