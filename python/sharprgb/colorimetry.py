@@ -215,6 +215,12 @@ def white_XYZ(illuminant: str | Illuminant, observer: str = "1931") -> np.ndarra
 
 
 def display_white_XYZ(white: str | Illuminant = "D65", observer: str = "1931") -> np.ndarray:
+    """XYZ (Y = 1) of the display white (see :func:`_display_white_XYZ`); a fresh copy."""
+    return np.array(_display_white_XYZ(white, observer))
+
+
+@lru_cache(maxsize=128)
+def _display_white_XYZ(white: str | Illuminant, observer: str) -> np.ndarray:
     """XYZ (Y = 1) of the display white.
 
     A named CIE illuminant uses its tabulated chromaticity (D65 = (0.3127, 0.3290), as sRGB and

@@ -134,6 +134,12 @@ def _shipped(name: str) -> Illuminant:
     )
 
 
+@lru_cache(maxsize=1)
+def _name_tables() -> tuple[dict[str, str], dict[str, str]]:
+    shipped = {_key(n): n for n in shipped_illuminant_names()}
+    return shipped, {_key(a): target for a, target in ALIASES.items()}
+
+
 def _from_file(path: Path) -> Illuminant:
     from sharprgb.readers import read_illuminant_spectrum
 
@@ -184,11 +190,10 @@ def get_illuminant(name: str | Path | Illuminant) -> Illuminant:
         if not path.is_file():
             raise InputError(path, "illuminant file not found")
         return _from_file(path)
-    shipped = {_key(n): n for n in shipped_illuminant_names()}
+    shipped, aliases = _name_tables()
     key = _key(text)
     if key in shipped:
         return _shipped(shipped[key])
-    aliases = {_key(a): target for a, target in ALIASES.items()}
     if key in aliases:
         return _shipped(aliases[key])
     for pattern, make in ((_BLACKBODY, blackbody), (_KELVIN, blackbody), (_DAYLIGHT, cie_daylight)):

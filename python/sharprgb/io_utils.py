@@ -26,6 +26,12 @@ def ensure_writable_dir(folder: str | Path) -> Path:
     return folder
 
 
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``, else delete it.
@@ -44,6 +50,8 @@ def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
     temp_path = Path(temp)
     try:
         yield temp_path
+        # mkstemp creates 0600; give the result the permissions a plain open() would.
+        os.chmod(temp_path, 0o666 & ~_current_umask())
         os.replace(temp_path, path)
     finally:
         if temp_path.exists():

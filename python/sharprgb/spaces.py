@@ -230,7 +230,7 @@ def _build_spaces() -> dict[str, ColorSpace]:
             "Linear ITU-R BT.2020 primaries, D65 white: a wide-gamut linear working space.",
             colour.models.RGB_COLOURSPACE_BT2020,
             ("lin_rec2020_scene", "Utility - Linear - Rec.2020"),
-            "lin_rec2020",
+            None,  # MaterialX 1.39 has no Rec.2020 colorspace
         ),
         _rgb_space(
             "p3-d65",
@@ -246,7 +246,7 @@ def _build_spaces() -> dict[str, ColorSpace]:
             "ACES AP0 primaries, ACES white (Bradford from D65): the ACES interchange space.",
             colour.models.RGB_COLOURSPACE_ACES2065_1,
             ("aces2065_1", "ACES - ACES2065-1", "lin_ap0"),
-            "lin_ap0",
+            None,  # nor an AP0 one
         ),
         ColorSpace(
             key="xyz",
