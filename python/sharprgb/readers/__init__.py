@@ -72,9 +72,10 @@ def read_spectra(path: str | Path) -> SpectralSet:
     Returns
     -------
     SpectralSet
-        Reflectances as fractions. If any value exceeds 1.5 the file is taken to be in percent
-        and divided by 100; ``notes`` says so, and names the dialect and fields used. ``lines``
-        holds each sample's line (the header line for one-column-per-spectrum CSV).
+        Reflectances as fractions. A file declared percent, or with at least 10 % of its values
+        above 1.5, is taken to be in percent and divided by 100; ``notes`` says so, and names
+        the dialect and fields used. ``lines`` holds each sample's line (the header line for
+        one-column-per-spectrum CSV).
 
     Raises
     ------
@@ -93,7 +94,7 @@ def read_spectra(path: str | Path) -> SpectralSet:
     >>> spectra.names, spectra.values[0].tolist()
     (('white tile', 'grey tile'), [0.9, 0.92])
     >>> spectra.notes[-1]
-    'values read as percent (largest value 92 > 1.5): divided by 100'
+    'values read as percent (100% of values > 1.5, largest 92): divided by 100'
     """
     return finish(_parse(path), "reflectance")
 

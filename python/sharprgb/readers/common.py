@@ -137,6 +137,10 @@ def _first_bad(p: Parsed, bad: np.ndarray, kind: str, why: Callable[[float], str
         )
 
 
+#: Share of values above 1.5 from which a reflectance file is read as percent.
+PERCENT_SHARE = 0.1
+
+
 def finish(p: Parsed, quantity: str) -> SpectralSet:
     """Scale and check ``p`` and return it as a :class:`SpectralSet`.
 
@@ -145,8 +149,10 @@ def finish(p: Parsed, quantity: str) -> SpectralSet:
     p
         The parsed table.
     quantity
-        ``"reflectance"``: values in 0-1, or percent when any finite value exceeds 1.5 (then
-        divided by 100); every value must then lie in [0, 1.5]. ``"power"``: relative spectral
+        ``"reflectance"``: values in 0-1, or percent when declared so or when at least
+        :data:`PERCENT_SHARE` of the finite values exceed 1.5 (then divided by 100; a lone
+        value above 1.5 in a 0-1 file is an error, not a unit); every value must then lie in
+        [0, 1.5]. ``"power"``: relative spectral
         power, kept as is; finite, non-negative, and not zero everywhere.
     """
     if not p.names:
@@ -156,9 +162,14 @@ def finish(p: Parsed, quantity: str) -> SpectralSet:
     notes = [f"dialect: {p.dialect}", *p.notes]
     if quantity == "reflectance":
         finite = p.values[np.isfinite(p.values)]
+        share = float(np.mean(finite > MAX_REFLECTANCE)) if finite.size else 0.0
         after = ""
-        if p.percent or (finite.size and finite.max() > MAX_REFLECTANCE):
-            why = "declared percent" if p.percent else f"largest value {finite.max():g} > 1.5"
+        if p.percent or share >= PERCENT_SHARE:
+            why = (
+                "declared percent"
+                if p.percent
+                else f"{share:.0%} of values > 1.5, largest {finite.max():g}"
+            )
             notes.append(f"values read as percent ({why}): divided by 100")
             p.values = p.values / 100.0
             after = " (after dividing the percent values by 100)"
