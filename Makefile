@@ -17,7 +17,7 @@ demo: setup
 	$(BIN)/sharprgb palette --materials colorchecker --materials gold --materials silver \
 	    --materials copper --illuminant A --illuminant FL2 --illuminant D65 \
 	    --space sharp --space srgb --space acescg --format all --out-dir $(OUT)/palettes
-	@echo "results under $(OUT)/: open $(OUT)/validation/report.html"
+	@echo "results under $(OUT)/: open $(OUT)/validation/index.html"
 
 test: setup
 	$(BIN)/ruff check python tests benchmarks

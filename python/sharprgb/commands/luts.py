@@ -1,0 +1,50 @@
+"""``sharprgb luts build``: bake LUTs and CLFs for hosts without OCIO v2, with measured errors."""
+
+from __future__ import annotations
+
+import argparse
+
+__all__ = ["register", "run_build"]
+
+DESCRIPTION = """\
+Bake, for every display/view seen from Linear Sharp RGB, a Resolve .cube (Sharp Log shaper +
+65^3), a .spi3d (input Sharp Log; apply sharp_log.spi1d first) and an exact .clf (or .ctf for
+the ACES views); the Sharp Log shaper; and each adaptation matrix as .spimtx and .clf.  Each
+file is read back by OCIO and compared with the config on a dense grid; the errors go into
+manifest.json and README.md in the output folder.
+"""
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``luts`` sub-command."""
+    parser = subparsers.add_parser(
+        "luts", help="bake LUTs and CLFs for hosts without OCIO v2", description=DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    actions = parser.add_subparsers(dest="luts_action", metavar="ACTION", required=True)
+    build = actions.add_parser("build", help="bake and measure every LUT",
+                               description=DESCRIPTION,
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
+    build.add_argument("--output", default="luts", help="LUT folder (default: luts)")
+    build.add_argument("--cube-size", type=int, default=65, choices=range(2, 130),
+                       metavar="N", help="edge of the 3D LUTs, 2-129 (default: 65)")
+    build.add_argument("--grid", type=int, default=97, metavar="N",
+                       help="points per axis of the measurement grid (default: 97)")
+    build.add_argument("--quiet", action="store_true", help="no progress bar")
+    build.set_defaults(func=run_build)
+
+
+def run_build(args: argparse.Namespace) -> int:
+    """Bake the LUTs; print the worst errors; return 0."""
+    from sharprgb.errors import SharpRGBError
+    from sharprgb.ocio.luts import build_luts
+
+    if args.grid < 2:
+        raise SharpRGBError("--grid needs at least 2 points per axis")
+    results = build_luts(args.output, cube_size=args.cube_size, progress=not args.quiet,
+                         steps=args.grid)
+    worst = max((r for r in results if r.kind.startswith("3D")), key=lambda r: r.max_error)
+    exact = max(r.max_error for r in results if r.kind in ("exact", "matrix"))
+    print(f"wrote {len(results)} files and manifest.json, README.md to {args.output}")
+    print(f"3D LUTs: worst {worst.max_error:.2g} ({worst.name}); exact files within {exact:.2g}")
+    return 0

@@ -1,0 +1,465 @@
+"""Converting images between the config's color spaces: OCIO's CPU processor, OpenImageIO files.
+
+:func:`convert_image` reads every subimage with OpenImageIO, runs the R, G, B channels through
+a PyOpenColorIO CPU processor (in row chunks on all cores; OCIO releases the GIL), leaves any
+other channel (alpha, depth, AOVs) as it was, stamps the EXR ``chromaticities`` of the output
+space and writes through a temporary file in the output's folder.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import OpenImageIO as oiio
+import PyOpenColorIO as ocio
+
+from sharprgb.errors import InputError, SharpRGBError, UnknownNameError, closest_names
+from sharprgb.io_utils import atomic_path
+
+__all__ = [
+    "Conversion",
+    "default_config",
+    "load_config",
+    "resolve_color_space",
+    "build_processor",
+    "chromaticities_for",
+    "apply_processor",
+    "convert_image",
+]
+
+#: Rows per work item when splitting an image over threads.
+CHUNK_ROWS = 64
+
+
+@dataclass(frozen=True)
+class Conversion:
+    """What :func:`convert_image` did.
+
+    Attributes
+    ----------
+    input, output
+        The files.
+    source
+        The input color space.
+    target
+        The output: a color space, or ``display / view``.
+    looks
+        Looks applied, in order.
+    size
+        (width, height) of the first subimage.
+    channels
+        Per subimage, the names of the channels converted (empty: copied unchanged).
+    chromaticities
+        The EXR chromaticities written (rx ry gx gy bx by wx wy), or ``None`` when removed.
+    dropped
+        Channels the output format could not hold (PNG, JPEG... take R, G, B and alpha only).
+    """
+
+    input: Path
+    output: Path
+    source: str
+    target: str
+    looks: tuple[str, ...]
+    size: tuple[int, int]
+    channels: tuple[tuple[str, ...], ...]
+    chromaticities: tuple[float, ...] | None
+    dropped: tuple[str, ...] = ()
+
+
+@lru_cache(maxsize=1)
+def default_config() -> ocio.Config:
+    """The sharprgb config, built in memory (the same as ``ocio/config.ocio``)."""
+    from sharprgb.ocio.config import build_config
+
+    return build_config()
+
+
+def load_config(path: str | Path | None = None) -> ocio.Config:
+    """The config at ``path`` (``.ocio``, ``.ocioz`` or ``ocio://`` name), or the default."""
+    if path is None:
+        return default_config()
+    text = str(path)
+    if not text.startswith("ocio://") and not Path(text).is_file():
+        raise InputError(text, "OCIO config not found")
+    try:
+        return ocio.Config.CreateFromFile(text)
+    except ocio.Exception as error:
+        raise InputError(text, f"cannot load the OCIO config: {error}") from None
+
+
+def _names(config: ocio.Config) -> list[str]:
+    names = list(config.getColorSpaceNames(ocio.SEARCH_REFERENCE_SPACE_ALL, ocio.COLORSPACE_ALL))
+    for name in list(names):
+        space = config.getColorSpace(name)
+        names += list(space.getAliases())
+    return names
+
+
+def resolve_color_space(config: ocio.Config, name: str) -> str:
+    """The canonical name of color space ``name`` (a name, alias or role) in ``config``.
+
+    Raises
+    ------
+    UnknownNameError
+        With the closest names, when the config has no such color space.
+
+    Examples
+    --------
+    >>> resolve_color_space(default_config(), "lin_ap1")
+    'ACEScg'
+    """
+    space = config.getColorSpace(name)
+    if space is None:
+        raise UnknownNameError("color space", name, closest_names(name, _names(config)))
+    return space.getName()
+
+
+def _check_display_view(config: ocio.Config, display: str, view: str | None, source: str):
+    displays = list(config.getDisplays())
+    if display not in displays:
+        raise UnknownNameError("display", display, closest_names(display, displays))
+    views = list(config.getViews(display))
+    if view is None:
+        return config.getDefaultView(display, source)
+    if view not in views:
+        raise UnknownNameError("view", view, closest_names(view, views) or views)
+    return view
+
+
+def _check_looks(config: ocio.Config, looks: Sequence[str]) -> tuple[str, ...]:
+    names = list(config.getLookNames())
+    for look in looks:
+        if config.getLook(look) is None:
+            raise UnknownNameError("look", look, closest_names(look, names))
+    return tuple(looks)
+
+
+def build_processor(
+    config: ocio.Config,
+    source: str,
+    target: str | None = None,
+    display: str | None = None,
+    view: str | None = None,
+    looks: Sequence[str] = (),
+) -> tuple[ocio.Processor, str]:
+    """The processor from ``source`` to ``target`` (or to ``display``/``view``), with ``looks``.
+
+    Returns
+    -------
+    (Processor, str)
+        The processor and a description of the target (``"ACEScg"``, ``"sRGB - Display /
+        Un-tone-mapped"``).
+
+    Examples
+    --------
+    >>> processor, what = build_processor(default_config(), "ACEScg", "Linear Sharp RGB")
+    >>> what
+    'Linear Sharp RGB'
+    """
+    source = resolve_color_space(config, source)
+    looks = _check_looks(config, looks)
+    if (target is None) == (display is None):
+        raise SharpRGBError("give either a target color space (--to) or a display (--display)")
+    if display is not None:
+        view = _check_display_view(config, display, view, source)
+        transform = ocio.DisplayViewTransform(source, display, view)
+        if looks:
+            pipeline = ocio.LegacyViewingPipeline()
+            pipeline.setDisplayViewTransform(transform)
+            pipeline.setLooksOverrideEnabled(True)
+            pipeline.setLooksOverride(", ".join(looks))
+            return pipeline.getProcessor(config), f"{display} / {view}"
+        return config.getProcessor(transform), f"{display} / {view}"
+    target = resolve_color_space(config, target)
+    if looks:
+        transform = ocio.LookTransform(source, target, ", ".join(looks))
+        return config.getProcessor(transform), target
+    return config.getProcessor(source, target), target
+
+
+@lru_cache(maxsize=8)
+def _chromaticity_table() -> dict[str, tuple[float, ...]]:
+    """Chromaticities (rx ry gx gy bx by wx wy) of every color space the sharprgb config has."""
+    from sharprgb.ocio import definitions as d
+    from sharprgb.ocio.adaptation import standard_adaptations
+    from sharprgb.ocio.config import output_color_space_name
+    from sharprgb.spaces import COLOR_SPACES
+
+    xyz_primaries = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
+
+    def of(key: str, white_xy: np.ndarray | None = None) -> tuple[float, ...]:
+        space = COLOR_SPACES[key]
+        primaries = xyz_primaries if space.primaries is None else space.primaries
+        white = space.white_xy if white_xy is None else white_xy
+        return tuple(float(v) for v in (*np.ravel(primaries), *white))
+
+    table = {d.DISPLAY_REFERENCE.name: of("xyz")}
+    for definition in d.SCENE_SPACES:
+        if definition.space is not None:
+            table[definition.ocio_name] = of(definition.space)
+    for display in d.DISPLAYS:
+        table[display.name] = of(display.space)
+        for view in display.views:
+            table[output_color_space_name(display.name, view)] = of(display.space)
+    for adaptation in standard_adaptations():
+        white = adaptation.white_XYZ
+        table[adaptation.color_space_name] = of("sharp", white[:2] / white.sum())
+    return table
+
+
+def chromaticities_for(config: ocio.Config, target: str) -> tuple[float, ...] | None:
+    """EXR chromaticities of ``target`` (a color space, or ``display / view``), if known.
+
+    A display/view output carries its display's primaries; data (Raw) and color spaces
+    sharprgb does not know get ``None``.
+
+    Examples
+    --------
+    >>> chromaticities_for(default_config(), "sRGB - Display / Un-tone-mapped")[:2]
+    (0.64, 0.33)
+    """
+    name = target.split(" / ")[0] if config.getColorSpace(target) is None else target
+    space = config.getColorSpace(name)
+    if space is None or space.isData():
+        return None
+    return _chromaticity_table().get(space.getName())
+
+
+def _rgb_indices(spec: oiio.ImageSpec) -> list[int] | None:
+    names = [n.upper() for n in spec.channelnames]
+    if all(c in names for c in "RGB"):
+        return [names.index(c) for c in "RGB"]
+    return None
+
+
+def _is_linear(processor: ocio.Processor) -> bool:
+    optimized = processor.getOptimizedProcessor(ocio.OPTIMIZATION_DEFAULT)
+    return all(isinstance(t, ocio.MatrixTransform) for t in optimized.createGroupTransform())
+
+
+def apply_processor(
+    cpu: ocio.CPUProcessor, pixels: np.ndarray, threads: int | None = None
+) -> np.ndarray:
+    """Run ``cpu`` in place over a C-contiguous float32 (..., 3) or (..., 4) array.
+
+    The rows are split into chunks run on ``threads`` threads (default: all cores); OCIO
+    releases the GIL while it works.  A fourth channel goes through ``applyRGBA``.
+
+    Examples
+    --------
+    >>> config = default_config()
+    >>> cpu = config.getProcessor("ACEScg", "ACES2065-1").getDefaultCPUProcessor()
+    >>> apply_processor(cpu, np.ones((2, 2, 3), np.float32)).round(5)[0, 0]
+    array([ 1.,  1.,  1.], dtype=float32)
+    """
+    width = pixels.shape[-1]
+    if pixels.dtype != np.float32 or not pixels.flags["C_CONTIGUOUS"] or width not in (3, 4):
+        raise ValueError("apply_processor needs a C-contiguous float32 (..., 3 or 4) array")
+    flat = pixels.reshape(-1, width)
+    apply = cpu.applyRGB if width == 3 else cpu.applyRGBA
+    threads = threads or os.cpu_count() or 1
+    rows = max(4096, -(-flat.shape[0] // (threads * 8)))
+    chunks = [flat[i : i + rows] for i in range(0, flat.shape[0], rows)]
+    if threads == 1 or len(chunks) <= 1:
+        for chunk in chunks:
+            apply(chunk)
+    else:
+        with ThreadPoolExecutor(threads) as pool:
+            list(pool.map(apply, chunks))
+    return pixels
+
+
+def _convert_pixels(
+    pixels: np.ndarray, spec: oiio.ImageSpec, cpu: ocio.CPUProcessor, unpremultiply: bool,
+    threads: int | None,
+) -> tuple[str, ...]:
+    indices = _rgb_indices(spec)
+    if indices is None:
+        return ()
+    alpha = spec.alpha_channel
+    has_alpha = 0 <= alpha < pixels.shape[-1] and alpha not in indices
+    # Divide by alpha, convert, multiply back (alpha 0 keeps its color, as OIIO's repremult).
+    unpremultiply = unpremultiply and has_alpha
+    in_place = indices == [0, 1, 2] and pixels.shape[-1] in (3, 4)
+    if unpremultiply:
+        weight = pixels[..., alpha : alpha + 1].copy()
+        weight[weight <= 0] = 1.0
+        pixels[..., indices] /= weight
+    if in_place:
+        # RGB first: run OCIO on the buffer itself; a fourth channel is kept as it was.
+        kept = pixels[..., 3].copy() if pixels.shape[-1] == 4 else None
+        apply_processor(cpu, pixels, threads)
+        if kept is not None:
+            pixels[..., 3] = kept
+    else:
+        rgb = np.ascontiguousarray(pixels[..., indices])
+        apply_processor(cpu, rgb, threads)
+        pixels[..., indices] = rgb
+    if unpremultiply:
+        pixels[..., indices] *= weight
+    return tuple(spec.channelnames[i] for i in indices)
+
+
+def _read(path: Path) -> tuple[list[oiio.ImageSpec], list[np.ndarray]]:
+    if not path.is_file():
+        raise InputError(path, "image not found")
+    image = oiio.ImageInput.open(str(path))
+    if image is None:
+        raise InputError(path, f"cannot read the image: {oiio.geterror() or 'unknown format'}")
+    specs, pixels = [], []
+    try:
+        subimage = 0
+        while image.seek_subimage(subimage, 0):
+            spec = oiio.ImageSpec(image.spec())
+            if spec.deep:
+                raise InputError(path, "deep images cannot be color-converted")
+            data = image.read_image(subimage, 0, 0, spec.nchannels, oiio.FLOAT)
+            if data is None:
+                raise InputError(path, f"cannot read the pixels: {image.geterror()}")
+            specs.append(spec)
+            pixels.append(np.ascontiguousarray(data, dtype=np.float32))
+            subimage += 1
+    finally:
+        image.close()
+    return specs, pixels
+
+
+def _color_channels_only(spec: oiio.ImageSpec, data: np.ndarray, alpha: bool):
+    """R, G, B (and alpha) of a subimage, for formats that take no other channels."""
+    keep = list(_rgb_indices(spec) or range(min(3, spec.nchannels)))
+    if alpha and 0 <= spec.alpha_channel < spec.nchannels and spec.alpha_channel not in keep:
+        keep.append(spec.alpha_channel)
+    reduced = oiio.ImageSpec(spec)
+    names = [spec.channelnames[i] for i in keep]
+    reduced.nchannels = len(keep)
+    reduced.channelnames = tuple(names)
+    reduced.alpha_channel = len(keep) - 1 if len(keep) == 4 else -1
+    reduced.channelformats = ()
+    reduced.z_channel = -1
+    dropped = tuple(n for n in spec.channelnames if n not in names)
+    return reduced, np.ascontiguousarray(data[..., keep]), dropped
+
+
+def _write(path: Path, specs: list[oiio.ImageSpec], pixels: list[np.ndarray]) -> tuple[str, ...]:
+    """Write the subimages to ``path`` atomically; return channels the format could not take."""
+    from sharprgb.ocio.files import publish_mode
+
+    dropped: tuple[str, ...] = ()
+    with atomic_path(path) as temp:
+        out = oiio.ImageOutput.create(str(temp))
+        if out is None:
+            raise SharpRGBError(f"cannot write {path}: {oiio.geterror()}")
+        if len(specs) > 1 and not out.supports("multiimage"):
+            specs, pixels = specs[:1], pixels[:1]
+        alpha = bool(out.supports("alpha"))
+        if not out.supports("nchannels") and specs[0].nchannels > 3 + alpha:
+            reduced = [
+                _color_channels_only(s, p, alpha) for s, p in zip(specs, pixels, strict=True)
+            ]
+            specs = [r[0] for r in reduced]
+            pixels = [r[1] for r in reduced]
+            dropped = reduced[0][2]
+        opened = out.open(str(temp), specs) if len(specs) > 1 else out.open(str(temp), specs[0])
+        if not opened:
+            raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
+        try:
+            for index, (spec, data) in enumerate(zip(specs, pixels, strict=True)):
+                if index and not out.open(str(temp), spec, "AppendSubimage"):
+                    raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
+                if not out.write_image(data):
+                    raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
+        finally:
+            out.close()
+    publish_mode(path)
+    return dropped
+
+
+def convert_image(
+    input_path: str | Path,
+    output_path: str | Path,
+    source: str | None = None,
+    target: str | None = None,
+    display: str | None = None,
+    view: str | None = None,
+    looks: Sequence[str] = (),
+    config: ocio.Config | str | Path | None = None,
+    threads: int | None = None,
+    unpremultiply: bool = False,
+) -> Conversion:
+    """Convert an image file from ``source`` to ``target`` (or a display/view) through OCIO.
+
+    Parameters
+    ----------
+    input_path, output_path
+        Image files (any format OpenImageIO reads/writes; the output's from its extension).
+    source
+        The input's color space; default: the config's file rules for ``input_path``
+        (EXR → Linear Sharp RGB, 8-bit formats → sRGB Encoded Rec.709 (sRGB)).
+    target
+        The output color space; or give ``display`` (and ``view``, default the display's
+        default for ``source``) for a display-referred output.
+    looks
+        Looks (e.g. ``"FL2 to D65"``) applied in order before the output.
+    config
+        An ``ocio.Config``, a path, or ``None`` for the sharprgb config.
+    threads
+        Worker threads (default: all cores).
+    unpremultiply
+        Convert color divided by alpha and multiply back (matters only for non-linear
+        transforms; off by default, as in ``oiiotool --colorconvert`` and ``ocioconvert``).
+
+    Raises
+    ------
+    InputError
+        Missing or unreadable image, no R/G/B channels, deep data.
+    UnknownNameError
+        Unknown color space, display, view or look (with the closest names).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> spec = oiio.ImageSpec(4, 2, 4, "half")
+    >>> buf = oiio.ImageBuf(spec)
+    >>> oiio.ImageBufAlgo.fill(buf, (0.18, 0.18, 0.18, 1.0))
+    True
+    >>> buf.write(str(folder / "in.exr"))
+    True
+    >>> done = convert_image(folder / "in.exr", folder / "out.exr", "ACEScg", "Linear Sharp RGB")
+    >>> done.channels, done.chromaticities[-2:]
+    ((('R', 'G', 'B'),), (0.3127, 0.329))
+    """
+    input_path, output_path = Path(input_path), Path(output_path)
+    config = config if isinstance(config, ocio.Config) else load_config(config)
+    if source is None:
+        found = config.getColorSpaceFromFilepath(str(input_path))
+        source = found[0] if isinstance(found, tuple) else found  # (name, rule index)
+    processor, what = build_processor(config, source, target, display, view, looks)
+    cpu = processor.getOptimizedCPUProcessor(ocio.OPTIMIZATION_DEFAULT)
+    unpremultiply = unpremultiply and not _is_linear(processor)  # a matrix commutes with alpha
+    specs, pixels = _read(input_path)
+    converted = tuple(
+        _convert_pixels(data, spec, cpu, unpremultiply, threads)
+        for spec, data in zip(specs, pixels, strict=True)
+    )
+    if not any(converted):
+        names = ", ".join(specs[0].channelnames) or "none"
+        raise InputError(input_path, f"no R, G and B channels to convert (channels: {names})")
+    chromaticities = chromaticities_for(config, what)
+    for spec in specs:
+        spec.attribute("oiio:ColorSpace", what if display is None else display)
+        if chromaticities is None:
+            spec.erase_attribute("chromaticities")
+        else:
+            spec.attribute("chromaticities", oiio.TypeDesc("float[8]"), chromaticities)
+    dropped = _write(output_path, specs, pixels)
+    return Conversion(
+        input_path, output_path, resolve_color_space(config, source), what, tuple(looks),
+        (specs[0].width, specs[0].height), converted, chromaticities, dropped,
+    )

@@ -1,0 +1,472 @@
+"""LUTs and CLFs for hosts without OCIO v2, baked from the config and measured against it.
+
+For every display/view seen from Linear Sharp RGB, :func:`build_luts` writes
+
+* ``<display>_<view>.cube`` - Resolve .cube: a 1D Sharp Log shaper, then a 65³ 3D LUT;
+* ``<display>_<view>.spi3d`` - a 65³ 3D LUT whose input is Sharp Log (apply
+  ``sharp_log.spi1d`` first);
+* ``<display>_<view>.clf`` - exact (one matrix + the display curve); the ACES views, whose
+  fixed functions CLF cannot hold, get an exact ``.ctf`` (OCIO's CLF superset) instead;
+
+plus the shaper (``sharp_log.spi1d``, exact ``sharp_log.clf``) and each adaptation's matrix
+(``<illuminant>_to_d65.spimtx`` and ``.clf``, on Linear Sharp RGB values).  Every file is
+evaluated by OCIO itself (a FileTransform) on a dense grid and compared with the config's
+processor; the errors go into ``manifest.json`` and ``README.md`` beside the files.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import PyOpenColorIO as ocio
+
+from sharprgb import __version__
+from sharprgb.io_utils import ensure_writable_dir
+from sharprgb.ocio import definitions as d
+from sharprgb.ocio.adaptation import standard_adaptations
+from sharprgb.ocio.config import build_config, matrix_transform
+from sharprgb.ocio.files import sha256_of, slug, write_text
+
+__all__ = [
+    "CUBE_SIZE",
+    "SHAPER_SIZE",
+    "MEASURE_STEPS",
+    "LutFile",
+    "lut_stem",
+    "shaper_range",
+    "measurement_inputs",
+    "bake_display_view",
+    "LutText",
+    "lut_texts",
+    "build_luts",
+    "read_manifest",
+]
+
+#: Edge length of the 3D LUTs.
+CUBE_SIZE = 65
+#: Entries of the 1D shaper tables (the most the .cube specification allows): the tables are
+#: uniform in *linear* input, so they need this many to follow the log curve near black.
+SHAPER_SIZE = 65536
+#: Points per axis of the measurement grid (in Sharp Log, between the 65³ nodes).
+MEASURE_STEPS = 97
+#: Exposures (stops) at which the ColorChecker is measured, and the grey ramp's range.
+TYPICAL_STOPS = tuple(range(-8, 3))
+GREY_STOPS = (-9.0, 5.0)
+
+CLF = "Academy/ASC Common LUT Format"
+CTF = "Color Transform Format"
+
+
+@dataclass(frozen=True)
+class LutFile:
+    """One written file and how far it is from the OCIO processor it was baked from.
+
+    Attributes
+    ----------
+    name
+        File name inside the LUT folder.
+    kind
+        ``3D LUT + shaper``, ``3D LUT``, ``exact``, ``shaper`` or ``matrix``.
+    input
+        What the file expects: ``Linear Sharp RGB`` or ``Sharp Log``.
+    output
+        What it produces (``sRGB - Display / Un-tone-mapped``, ``Sharp Log``, ...).
+    sha256
+        Hash of the file's text.
+    max_error
+        Largest absolute difference from the processor in the output's encoding, over the
+        dense grid (for display outputs: the grid points the display can show).
+    p99_error
+        99th percentile of the same.
+    typical_error
+        Largest difference on the ColorChecker (prefiltered for D65) at -8 ... +2 stops and a
+        grey ramp over -9 ... +5 stops (``None`` for matrices and shapers).
+    grey_error
+        Largest difference on the grey ramp alone (``None`` for matrices and shapers).
+    """
+
+    name: str
+    kind: str
+    input: str
+    output: str
+    sha256: str
+    max_error: float
+    p99_error: float
+    typical_error: float | None
+    grey_error: float | None = None
+
+
+def lut_stem(display: str, view: str) -> str:
+    """File stem of a display/view LUT.
+
+    Examples
+    --------
+    >>> lut_stem("sRGB - Display", "ACES 1.0 - SDR Video")
+    'srgb_display_aces_1_0_sdr_video'
+    """
+    return f"{slug(display)}_{slug(view)}"
+
+
+def _cpu(config: ocio.Config, *args) -> ocio.CPUProcessor:
+    return config.getProcessor(*args).getDefaultCPUProcessor()
+
+
+def _apply(cpu: ocio.CPUProcessor, values: np.ndarray) -> np.ndarray:
+    out = np.ascontiguousarray(values, dtype=np.float32).copy()
+    cpu.applyRGB(out)
+    return out
+
+
+def shaper_range(config: ocio.Config) -> tuple[float, float]:
+    """Linear values that Sharp Log encodes to 0 and to 1."""
+    ends = _apply(_cpu(config, d.SHARP_LOG, d.SCENE_LINEAR), np.array([[0, 0, 0], [1, 1, 1]]))
+    return float(ends[0, 0]), float(ends[1, 0])
+
+
+def measurement_inputs(config: ocio.Config, steps: int = MEASURE_STEPS) -> dict[str, np.ndarray]:
+    """The measurement points, in Linear Sharp RGB and Sharp Log.
+
+    ``grid``: ``steps``³ points at cell centres ``(i + 0.5) / steps`` of the Sharp Log cube
+    (so never on a 65³ node).  ``typical``: the ColorChecker N Ohta prefiltered for D65 at
+    :data:`TYPICAL_STOPS`, and a grey ramp over :data:`GREY_STOPS`.
+    """
+    from sharprgb.datasets import load_materials
+    from sharprgb.prefilter import prefilter_reflectances
+
+    axis = (np.arange(steps) + 0.5) / steps
+    grid_log = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+    grid_log = grid_log.astype(np.float32)
+    chart = load_materials("colorchecker")
+    patches = prefilter_reflectances(chart.values, chart.wavelengths, "D65")
+    exposures = 2.0 ** np.array(TYPICAL_STOPS, dtype=np.float64)
+    greys = 2.0 ** np.linspace(*GREY_STOPS, 8 * int(GREY_STOPS[1] - GREY_STOPS[0]) + 1)
+    typical = np.concatenate(
+        [(patches[None] * exposures[:, None, None]).reshape(-1, 3), greys[:, None] * np.ones(3)]
+    ).astype(np.float32)
+    to_log = _cpu(config, d.SCENE_LINEAR, d.SHARP_LOG)
+    to_linear = _cpu(config, d.SHARP_LOG, d.SCENE_LINEAR)
+    return {
+        "grid_log": grid_log,
+        "grid_linear": _apply(to_linear, grid_log),
+        "typical_linear": typical,
+        "greys": np.arange(len(typical)) >= len(typical) - len(greys),
+        "typical_log": _apply(to_log, typical),
+    }
+
+
+def _file_cpu(path: Path) -> ocio.CPUProcessor:
+    transform = ocio.FileTransform(str(path), interpolation=ocio.INTERP_BEST)
+    return ocio.Config.CreateRaw().getProcessor(transform).getDefaultCPUProcessor()
+
+
+def _errors(
+    result: np.ndarray, reference: np.ndarray, mask: np.ndarray | None, clip: bool
+) -> tuple[float, float]:
+    if clip:
+        result, reference = np.clip(result, 0, 1), np.clip(reference, 0, 1)
+    error = np.abs(result.astype(np.float64) - reference).max(axis=-1)
+    if mask is not None:
+        error = error[mask]
+    return float(error.max()), float(np.quantile(error, 0.99))
+
+
+def _round(value: float | None) -> float | None:
+    return None if value is None else float(f"{value:.3g}")
+
+
+def _bake(config: ocio.Config, format_name: str, input_space: str, display: str, view: str,
+          shaper: bool, cube_size: int) -> str:
+    baker = ocio.Baker()
+    baker.setConfig(config)
+    baker.setFormat(format_name)
+    baker.setInputSpace(input_space)
+    if shaper:
+        baker.setShaperSpace(d.SHARP_LOG)
+        baker.setShaperSize(SHAPER_SIZE)
+    baker.setDisplayView(display, view)
+    baker.setCubeSize(cube_size)
+    return baker.bake()
+
+
+def _exact_clf(config: ocio.Config, processor: ocio.Processor, format_name: str = CLF) -> str:
+    optimized = processor.getOptimizedProcessor(ocio.OPTIMIZATION_DEFAULT)
+    return optimized.createGroupTransform().write(formatName=format_name, config=config)
+
+
+def bake_display_view(
+    config: ocio.Config, display: str, view: str, cube_size: int = CUBE_SIZE
+) -> dict[str, str]:
+    """Bake one display/view into LUT texts, keyed by file name (nothing is written).
+
+    Examples
+    --------
+    >>> texts = bake_display_view(build_config(), "sRGB - Display", "Un-tone-mapped", 9)
+    >>> sorted(texts)[0], texts["srgb_display_un_tone_mapped.cube"].splitlines()[2]
+    ('srgb_display_un_tone_mapped.clf', 'LUT_3D_SIZE 9')
+    """
+    stem = lut_stem(display, view)
+    texts = {
+        f"{stem}.cube": _bake(config, "resolve_cube", d.SCENE_LINEAR, display, view, True,
+                              cube_size),
+        f"{stem}.spi3d": _bake(config, "spi3d", d.SHARP_LOG, display, view, False, cube_size),
+    }
+    processor = config.getProcessor(ocio.DisplayViewTransform(d.SCENE_LINEAR, display, view))
+    try:
+        texts[f"{stem}.clf"] = _exact_clf(config, processor)
+    except ocio.Exception:
+        # CLF cannot hold the ACES fixed functions; CTF (OCIO's CLF superset) can.
+        texts[f"{stem}.ctf"] = _exact_clf(config, processor, CTF)
+    return texts
+
+
+def _spi1d_shaper(config: ocio.Config) -> str:
+    low, high = shaper_range(config)
+    ramp = np.linspace(low, high, SHAPER_SIZE)
+    encoded = _apply(_cpu(config, d.SCENE_LINEAR, d.SHARP_LOG), np.repeat(ramp[:, None], 3, 1))
+    lines = [
+        "Version 1",
+        f"From {low:.9g} {high:.9g}",
+        f"Length {SHAPER_SIZE}",
+        "Components 1",
+        "{",
+        *(f"    {value:.7f}" for value in encoded[:, 0]),
+        "}",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _spimtx(matrix: np.ndarray) -> str:
+    rows = [" ".join(f"{v:.12g}" for v in (*row, 0.0)) for row in np.asarray(matrix)]
+    return "\n".join(rows) + "\n"
+
+
+@dataclass(frozen=True)
+class LutText:
+    """A file :func:`lut_texts` bakes, before it is written and measured."""
+
+    name: str
+    text: str
+    kind: str
+    input: str
+    output: str
+    display: str | None = None
+    view: str | None = None
+    look: str | None = None
+
+
+def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> list[LutText]:
+    """Bake every file of the LUT folder in memory, in README order (nothing is written).
+
+    Examples
+    --------
+    >>> texts = lut_texts(cube_size=5)
+    >>> [t.name for t in texts][:3]
+    ['srgb_display_un_tone_mapped.cube', 'srgb_display_un_tone_mapped.spi3d', \
+'srgb_display_un_tone_mapped.clf']
+    """
+    config = config or build_config()
+    texts: list[LutText] = []
+    for display in d.DISPLAYS:
+        for view in display.views:
+            label = f"{display.name} / {view}"
+            for name, text in bake_display_view(config, display.name, view, cube_size).items():
+                if name.endswith(".cube"):
+                    kind, input_ = "3D LUT + shaper", d.SCENE_LINEAR
+                elif name.endswith(".spi3d"):
+                    kind, input_ = "3D LUT", d.SHARP_LOG
+                else:
+                    kind, input_ = "exact", d.SCENE_LINEAR
+                texts.append(LutText(name, text, kind, input_, label, display.name, view))
+    to_log = config.getProcessor(d.SCENE_LINEAR, d.SHARP_LOG)
+    texts.append(LutText("sharp_log.spi1d", _spi1d_shaper(config), "shaper", d.SCENE_LINEAR,
+                         d.SHARP_LOG))
+    texts.append(LutText("sharp_log.clf", _exact_clf(config, to_log), "exact", d.SCENE_LINEAR,
+                         d.SHARP_LOG))
+    for adaptation in standard_adaptations():
+        stem = f"{adaptation.slug}_to_d65"
+        output = f"{d.SCENE_LINEAR}, {adaptation.look_name}"
+        clf = _exact_clf(config, config.getProcessor(matrix_transform(adaptation.matrix_sharp)))
+        for name, text in ((f"{stem}.spimtx", _spimtx(adaptation.matrix_sharp)),
+                           (f"{stem}.clf", clf)):
+            texts.append(LutText(name, text, "matrix", d.SCENE_LINEAR, output,
+                                 look=adaptation.look_name))
+    return texts
+
+
+def _progress(enabled: bool):
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+    return Progress(
+        TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+        disable=not enabled, transient=False,
+    )
+
+
+class _Measurer:
+    """Compares a written file, read back by OCIO, with the config's own processor."""
+
+    def __init__(self, config: ocio.Config, steps: int) -> None:
+        self.config = config
+        self.inputs = measurement_inputs(config, steps)
+        self.references: dict[tuple, tuple] = {}
+        low, high = shaper_range(config)
+        ramp = np.concatenate([np.linspace(low, 1e-4, 1001), np.geomspace(1e-4, high, 20001)])
+        self.ramp = np.repeat(ramp[:, None], 3, axis=1).astype(np.float32)
+        axis = np.linspace(0.0, 4.0, 17)
+        self.cube = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+
+    def _display_reference(self, display: str, view: str) -> tuple:
+        key = (display, view)
+        if key not in self.references:
+            cpu = _cpu(self.config, ocio.DisplayViewTransform(d.SCENE_LINEAR, display, view))
+            grid = _apply(cpu, self.inputs["grid_linear"])
+            typical = _apply(cpu, self.inputs["typical_linear"])
+            showable = np.all((grid >= 0) & (grid <= 1), axis=-1)
+            self.references[key] = (grid, typical, showable)
+        return self.references[key]
+
+    def __call__(self, lut: LutText, path: Path) -> tuple[float, float, float | None, float | None]:
+        cpu = _file_cpu(path)
+        if lut.display is not None:
+            grid_ref, typical_ref, showable = self._display_reference(lut.display, lut.view)
+            log_input = lut.input == d.SHARP_LOG
+            grid = self.inputs["grid_log" if log_input else "grid_linear"]
+            typical = self.inputs["typical_log" if log_input else "typical_linear"]
+            max_error, p99 = _errors(_apply(cpu, grid), grid_ref, showable, clip=True)
+            typical_out = _apply(cpu, typical)
+            typical_error, _ = _errors(typical_out, typical_ref, None, clip=True)
+            greys = self.inputs["greys"]
+            grey_error, _ = _errors(typical_out[greys], typical_ref[greys], None, clip=True)
+            return max_error, p99, typical_error, grey_error
+        if lut.look is not None:
+            look = ocio.LookTransform(d.SCENE_LINEAR, d.SCENE_LINEAR, lut.look)
+            reference = _apply(_cpu(self.config, look), self.cube)
+            max_error, p99 = _errors(_apply(cpu, self.cube), reference, None, clip=False)
+            return max_error, p99, None, None
+        reference = _apply(_cpu(self.config, d.SCENE_LINEAR, d.SHARP_LOG), self.ramp)
+        max_error, p99 = _errors(_apply(cpu, self.ramp), reference, None, clip=False)
+        return max_error, p99, None, None
+
+
+def build_luts(
+    output: str | Path = "luts", cube_size: int = CUBE_SIZE, progress: bool = True,
+    steps: int = MEASURE_STEPS,
+) -> list[LutFile]:
+    """Bake every LUT into ``output``, measure each one, and write the manifest and README.
+
+    Parameters
+    ----------
+    output
+        The LUT folder (created if needed).
+    cube_size
+        Edge of the 3D LUTs (65 for the shipped ones).
+    progress
+        Show a rich progress bar.
+    steps
+        Points per axis of the measurement grid.
+
+    Returns
+    -------
+    list of LutFile
+        In the order the README lists them.
+    """
+    folder = ensure_writable_dir(output)
+    try:
+        previous = {f["name"] for f in read_manifest(folder)["files"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        previous = set()
+    config = build_config()
+    ocio.ClearAllCaches()  # FileTransforms are cached by path: never measure an older file
+    results: list[LutFile] = []
+    with _progress(progress) as bar:
+        task = bar.add_task("baking LUTs", total=None)
+        texts = lut_texts(config, cube_size)
+        measure = _Measurer(config, steps)
+        bar.update(task, total=len(texts), completed=0)
+        for lut in texts:
+            bar.update(task, description=lut.name)
+            path = write_text(folder / lut.name, lut.text)
+            max_error, p99, typical, grey = measure(lut, path)
+            results.append(LutFile(lut.name, lut.kind, lut.input, lut.output,
+                                   sha256_of(lut.text), _round(max_error), _round(p99),
+                                   _round(typical), _round(grey)))
+            bar.advance(task)
+    _write_manifest(folder, results, cube_size, steps)
+    for name in previous - {r.name for r in results}:  # files an older build wrote
+        (folder / name).unlink(missing_ok=True)
+    return results
+
+
+def _write_manifest(folder: Path, results: list[LutFile], cube_size: int, steps: int) -> None:
+    manifest = {
+        "generator": f"sharprgb {__version__} (sharprgb luts build)",
+        "cube_size": cube_size,
+        "shaper_size": SHAPER_SIZE,
+        "measurement": {
+            "grid": f"{steps}^3 cell centres of the Sharp Log cube (never on a node)",
+            "display_errors": "max |LUT - processor| after clamping both to [0, 1], over the "
+                              "grid points whose processor output the display can show",
+            "typical": "ColorChecker N Ohta prefiltered for D65 at -8..+2 stops, greys at "
+                       "-9..+5 stops",
+        },
+        "files": [asdict(result) for result in results],
+    }
+    write_text(folder / "manifest.json", json.dumps(manifest, indent=1) + "\n")
+    write_text(folder / "README.md", _readme(results, cube_size, steps))
+
+
+def _format(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2g}"
+
+
+def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
+    lines = [
+        "# Baked LUTs for hosts without OCIO v2",
+        "",
+        "Generated by `sharprgb luts build` from the sharprgb OCIO config: do not edit.  Every",
+        "file was read back by OCIO and compared with the config's own processor; errors are in",
+        "the output's encoding (display code values 0-1 for displays).",
+        "",
+        "## Which file",
+        "",
+        "* Resolve, Fusion, Premiere, Affinity Photo: `*.cube` - input Linear Sharp RGB, a",
+        f"  {SHAPER_SIZE}-entry Sharp Log shaper, then a {cube_size}³ 3D LUT.",
+        "* OCIO v1 hosts (older Nuke, Katana, Mari; Unreal 4.27): `sharp_log.spi1d` then",
+        "  `*.spi3d` (the 3D LUT takes Sharp Log: (log2 x + 9) / 15, linear toe below 2^-7).",
+        "* OCIO 2.x, Flame and other CLF readers: `*.clf`, exact (one matrix and the display",
+        "  curve); the ACES views, whose fixed functions CLF cannot express, as exact `*.ctf`.",
+        "* White balance to D65 (the config's looks): `*_to_d65.spimtx` or `.clf`, applied to",
+        "  Linear Sharp RGB values.",
+        "",
+        "## How the errors were measured",
+        "",
+        f"* **max**, **p99**: {steps}³ cell centres of the Sharp Log cube (never on a LUT node),",
+        "  over the colors the display can show; both outputs clamped to [0, 1].",
+        "* **typical**: the ColorChecker N Ohta prefiltered for D65 at -8 to +2 stops, and",
+        "  greys from -9 to +5 stops; **greys**: the greys alone.",
+        "* Matrices: a 17³ grid over [0, 4]; the shaper: a ramp over its whole range.",
+        "",
+        "Linear Sharp RGB is much wider than the displays, so a display channel is the",
+        "difference of large Sharp values; in log coordinates that difference bends sharply",
+        f"where it nears zero, which a {cube_size}³ grid cannot follow.  Greys and ordinary",
+        "colors stay close; saturated colors near the display's gamut edge do not.  Use the",
+        "exact CLF/CTF wherever the host reads one.",
+        "",
+        "| file | kind | input | output | max | p99 | typical | greys |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in results:
+        lines.append(
+            f"| `{r.name}` | {r.kind} | {r.input} | {r.output} | {_format(r.max_error)} | "
+            f"{_format(r.p99_error)} | {_format(r.typical_error)} | {_format(r.grey_error)} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def read_manifest(folder: str | Path = "luts") -> dict:
+    """The manifest :func:`build_luts` wrote in ``folder``."""
+    return json.loads((Path(folder) / "manifest.json").read_text(encoding="utf-8"))

@@ -1,0 +1,90 @@
+"""The committed configs on every OCIO release on PyPI, each in its own venv.
+
+Each venv lives at ``.venv-ocio/<version>/`` (ignored by git) and is created here when
+missing: ``python -m venv`` with this interpreter, then ``pip install opencolorio==<version>``.
+A failed install fails the test.  ``tests/ocio_versions/check_config.py`` then runs inside
+it: load, ``validate()``, a processor for every color space / view / look / named transform,
+and ``ociocheck`` where the wheel ships it (2.3 on; the 2.2 wheels have no command-line tools).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+VENVS = REPO / ".venv-ocio"
+CHECKER = Path(__file__).with_name("ocio_versions") / "check_config.py"
+CONFIGS = [REPO / "ocio" / name for name in ("config.ocio", "config-v2.0.ocio", "config.ocioz")]
+
+#: Every OpenColorIO release on PyPI with Python wheels, newest patch of each minor.
+VERSIONS = ("2.2.1", "2.3.2", "2.4.2", "2.5.1", "2.6.0")
+
+
+def _installed_version(python: Path) -> str | None:
+    if not python.exists():
+        return None
+    probe = subprocess.run(
+        [str(python), "-c", "import PyOpenColorIO; print(PyOpenColorIO.__version__)"],
+        capture_output=True, text=True, timeout=60,
+    )
+    return probe.stdout.strip() if probe.returncode == 0 else None
+
+
+def venv_python(version: str) -> Path:
+    """The interpreter of the venv holding ``opencolorio==version``, made if missing."""
+    venv = VENVS / version
+    python = venv / "bin" / "python"
+    if _installed_version(python) == version:
+        return python
+    if not python.exists():
+        made = subprocess.run([sys.executable, "-m", "venv", str(venv)],
+                              capture_output=True, text=True, timeout=300)
+        if made.returncode != 0:
+            pytest.fail(f"cannot create {venv}: {made.stderr.strip()[-500:]}")
+    environment = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
+    pip = subprocess.run(
+        [str(python), "-m", "pip", "install", "--quiet", f"opencolorio=={version}"],
+        capture_output=True, text=True, timeout=900, env=environment,
+    )
+    if pip.returncode != 0:
+        pytest.fail(f"pip could not install opencolorio=={version}: {pip.stderr.strip()[-800:]}")
+    installed = _installed_version(python)
+    if installed != version:
+        pytest.fail(f"{venv} imports PyOpenColorIO {installed}, not {version}")
+    return python
+
+
+def run_checker(python: Path, paths: list[Path]) -> tuple[int, dict]:
+    run = subprocess.run([str(python), str(CHECKER), *map(str, paths)],
+                         capture_output=True, text=True, timeout=300)
+    try:
+        return run.returncode, json.loads(run.stdout)
+    except json.JSONDecodeError:
+        pytest.fail(f"checker printed no JSON (rc={run.returncode}): {run.stderr[-800:]}")
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_configs_pass_validate_and_ociocheck(version: str) -> None:
+    returncode, report = run_checker(venv_python(version), CONFIGS)
+    assert report["opencolorio"] == version
+    problems = {r["config"]: r["problems"] for r in report["results"] if r["problems"]}
+    assert returncode == 0 and not problems, problems
+    expected = "absent" if version.startswith("2.2.") else "passed"
+    assert [r["ociocheck"] for r in report["results"]] == [expected] * len(CONFIGS)
+    assert [r["profile"] for r in report["results"]] == ["2.1", "2.0", "2.1"]
+
+
+def test_checker_reports_a_config_the_library_cannot_load(tmp_path: Path) -> None:
+    """The same config declared profile 2.3 must fail on OCIO 2.2 (so the check can fail)."""
+    text = (REPO / "ocio" / "config.ocio").read_text()
+    newer = tmp_path / "config-2.3.ocio"
+    newer.write_text(text.replace("ocio_profile_version: 2.1", "ocio_profile_version: 2.3", 1))
+    returncode, report = run_checker(venv_python("2.2.1"), [newer])
+    assert returncode == 1
+    assert any("2.3" in p or "version" in p.lower() for p in report["results"][0]["problems"])
