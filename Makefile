@@ -26,9 +26,7 @@ test: setup
 # Regenerate every committed artifact (OCIO configs, LUTs, docs pictures); a test fails when
 # the committed ones are stale.
 artifacts: setup
-	$(BIN)/sharprgb ocio build
-	$(BIN)/sharprgb luts build
-	$(BIN)/python -m sharprgb.docs_figures
+	$(BIN)/sharprgb artifacts
 
 bench: setup
 	$(BIN)/python benchmarks/prefilter.py

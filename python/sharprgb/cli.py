@@ -13,7 +13,7 @@ from sharprgb.errors import SharpRGBError
 __all__ = ["main", "build_parser"]
 
 #: Sub-command modules under ``sharprgb.commands``, in the order ``--help`` lists them.
-COMMANDS = ("palette", "validate", "ocio", "luts", "convert", "illuminants")
+COMMANDS = ("palette", "validate", "ocio", "luts", "convert", "illuminants", "artifacts")
 
 DESCRIPTION = """\
 Color-accurate RGB rendering by spectral prefiltering and Sharp RGB primaries

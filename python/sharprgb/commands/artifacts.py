@@ -1,0 +1,51 @@
+"""``sharprgb artifacts``: regenerate everything committed that a command makes."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+PARTS = ("ocio", "luts", "palette-figures", "validation-figures")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``artifacts`` sub-command."""
+    parser = subparsers.add_parser(
+        "artifacts",
+        help="regenerate the committed configs, LUTs and docs pictures",
+        description=(
+            "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
+            "(sharprgb luts build), docs/images/palettes/ and docs/images/validation/ with the "
+            "results table of docs/validation.md. Tests fail when the committed ones are stale."
+        ),
+    )
+    parser.add_argument("--root", default=".", help="repository root (default: .)")
+    parser.add_argument("--only", choices=PARTS, action="append", help="regenerate only these")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Regenerate the chosen parts."""
+    from sharprgb.cli import main
+
+    root = Path(args.root)
+    parts = args.only or PARTS
+    if "ocio" in parts:
+        status = main(["ocio", "build", "--output", str(root / "ocio" / "config.ocio")])
+        if status:
+            return status
+    if "luts" in parts:
+        status = main(["luts", "build", "--output", str(root / "luts")])
+        if status:
+            return status
+    if "palette-figures" in parts:
+        from sharprgb.palette.figures import write_doc_figures
+
+        for path in write_doc_figures(root / "docs" / "images" / "palettes"):
+            print(path)
+    if "validation-figures" in parts:
+        from sharprgb.render.doc_figures import write_validation_doc_figures
+
+        for path in write_validation_doc_figures(root / "docs"):
+            print(path)
+    return 0
