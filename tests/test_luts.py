@@ -30,12 +30,18 @@ from test_ocio_config import same_up_to_rounding
 REPO = Path(__file__).resolve().parents[1]
 LUTS = REPO / "luts"
 
-#: Bounds the README states for the shipped files (display code values, 0-1).
+#: Bounds for the shipped files (display code values, 0-1): the measured worst (luts/README.md)
+#: with a margin.  The 33³ 3D LUTs err most near the display's gamut edge, where a display
+#: channel is a small difference of large Sharp values (see sharprgb.ocio.luts).
 EXACT_BOUND = 1e-5      # exact CLF/CTF and matrices, evaluated in float32
-SHAPER_BOUND = 5e-4     # the 65536-entry spi1d shaper, uniform in linear
-TYPICAL_BOUND = 0.05    # 65³ 3D LUTs on ColorChecker and greys
-GREY_BOUND = 2e-3       # 65³ 3D LUTs on greys from -9 to +5 stops
-P99_BOUND = 0.1         # 65³ 3D LUTs, 99th percentile over every color the display shows
+SHAPER_BOUND = 5e-4     # the 65536-entry spi1d shaper, uniform in linear (measured 1.7e-4)
+TYPICAL_BOUND = 0.2     # 33³ 3D LUTs on ColorChecker -8..+2 stops and greys (measured 0.16)
+GREY_BOUND = 4e-3       # 33³ 3D LUTs on greys from -9 to +5 stops (measured 3.2e-3)
+P99_BOUND = 0.15        # 33³, 99th percentile over every color the display shows (0.13)
+MAX_BOUND = 0.4         # 33³, worst color the display shows (measured 0.33)
+INTERIOR_P99_BOUND = 0.03  # 33³, p99 over cells the display clips nowhere (measured 0.023)
+#: The issue's target for greys, met at 65³ (measured 5e-4 to 1.6e-3).
+GREY_TARGET_65 = 2e-3
 
 
 @pytest.fixture(scope="module")
@@ -67,7 +73,7 @@ def test_committed_luts_are_current(config: ocio.Config, manifest: dict) -> None
     assert manifest["cube_size"] == CUBE_SIZE
     on_disk = {p.name for p in LUTS.iterdir()} - {"README.md", "manifest.json"}
     assert on_disk <= set(written), f"not in the manifest: {sorted(on_disk - set(written))}"
-    # The 3D LUTs (about 150 MB) may be left out of a checkout; every other file must be there.
+    # The 3D LUTs (about 30 MB) may be left out of a checkout; every other file must be there.
     missing = set(written) - on_disk
     assert all(name.endswith((".cube", ".spi3d")) for name in missing), sorted(missing)
     for name in sorted(on_disk):
@@ -104,7 +110,10 @@ def test_written_errors_are_within_the_stated_bounds(manifest: dict) -> None:
             assert entry["typical_error"] <= TYPICAL_BOUND, entry
             assert entry["grey_error"] <= GREY_BOUND, entry
             assert entry["p99_error"] <= P99_BOUND, entry
-            assert entry["max_error"] <= 0.3, entry
+            assert entry["max_error"] <= MAX_BOUND, entry
+            assert entry["interior_p99"] <= INTERIOR_P99_BOUND, entry
+            # Cells free of clipping are the better half: the kinks cause the worst errors.
+            assert entry["interior_p99"] < entry["p99_error"], entry
 
 
 def test_cube_and_spi3d_spot_check(config: ocio.Config) -> None:
@@ -122,10 +131,25 @@ def test_cube_and_spi3d_spot_check(config: ocio.Config) -> None:
         stem = LUTS / lut_stem(display, view)
         cube = np.clip(run(file_cpu(stem.with_suffix(".cube")), linear), 0, 1)
         spi3d = np.clip(run(file_cpu(stem.with_suffix(".spi3d")), run(to_log, linear)), 0, 1)
-        assert np.abs(cube - reference).max() < 0.02, display + view
-        assert np.abs(spi3d - reference).max() < 0.02, display + view
+        # measured 0.033 and 0.052 at 33³; greys 2.2e-3 and 2.7e-3
+        assert np.abs(cube - reference).max() < 0.07, display + view
+        assert np.abs(spi3d - reference).max() < 0.07, display + view
         grey_error = np.abs(cube[:200] - reference[:200]).max()
-        assert grey_error < 2e-3, f"{view}: greys off by {grey_error}"
+        assert grey_error < 3.5e-3, f"{view}: greys off by {grey_error}"
+
+
+def test_greys_meet_the_target_at_65(config: ocio.Config, tmp_path: Path) -> None:
+    """At 65³ (``--cube-size 65``) the .cube with shaper holds greys within 2e-3."""
+    greys = 2.0 ** np.linspace(-9, 5, 113)[:, None] * np.ones(3)
+    for display, view in (("Rec.1886 Rec.709 - Display", "Un-tone-mapped"),
+                          ("Rec.1886 Rec.709 - Display", "ACES 1.0 - SDR Video")):
+        name = lut_stem(display, view) + ".cube"
+        path = tmp_path / name
+        path.write_text(bake_display_view(config, display, view, 65)[name])
+        transform = ocio.DisplayViewTransform("Linear Sharp RGB", display, view)
+        reference = run(config.getProcessor(transform).getDefaultCPUProcessor(), greys)
+        error = np.abs(np.clip(run(file_cpu(path), greys), 0, 1) - np.clip(reference, 0, 1))
+        assert error.max() < GREY_TARGET_65, (view, error.max())
 
 
 def test_exact_clf_and_ctf_match_the_processor(config: ocio.Config) -> None:
@@ -164,6 +188,9 @@ def test_small_bake(config: ocio.Config, tmp_path: Path) -> None:
     texts = bake_display_view(config, "Rec.1886 Rec.709 - Display", "Un-tone-mapped", 9)
     cube = texts["rec_1886_rec_709_display_un_tone_mapped.cube"].splitlines()
     assert cube[0] == "LUT_1D_SIZE 65536" and cube[2] == "LUT_3D_SIZE 9"
+    from sharprgb.commands import luts as command
+
+    assert command.CUBE_SIZE == CUBE_SIZE  # the CLI's default is the shipped size
     assert texts["rec_1886_rec_709_display_un_tone_mapped.spi3d"].splitlines()[2] == "9 9 9"
 
 

@@ -4,14 +4,23 @@ from __future__ import annotations
 
 import argparse
 
+CUBE_SIZE = 33  # sharprgb.ocio.luts.CUBE_SIZE, kept here so --help imports no OCIO
+
 __all__ = ["register", "run_build"]
 
 DESCRIPTION = """\
-Bake, for every display/view seen from Linear Sharp RGB, a Resolve .cube (Sharp Log shaper +
-65^3), a .spi3d (input Sharp Log; apply sharp_log.spi1d first) and an exact .clf (or .ctf for
-the ACES views); the Sharp Log shaper; and each adaptation matrix as .spimtx and .clf.  Each
-file is read back by OCIO and compared with the config on a dense grid; the errors go into
+Bake, for every display/view seen from Linear Sharp RGB, a Resolve .cube (65536-entry Sharp
+Log shaper + 33^3 3D LUT), a .spi3d (input Sharp Log; apply sharp_log.spi1d first) and an
+exact .clf (or .ctf for the ACES views); the Sharp Log shaper; and each adaptation matrix as
+.spimtx and .clf.  Each file is read back by OCIO and compared with the config on a dense
+grid; the errors (overall, ColorChecker, greys, and cells free of display clipping) go into
 manifest.json and README.md in the output folder.
+
+The 3D LUTs are close on greys (2e-3 to 3e-3 at 33^3, 5e-4 to 1.6e-3 at 65^3) but not
+near the display's gamut edge, where a display channel is a small difference of large Sharp
+RGB values and the display curve and clamp bend inside a LUT cell; that error falls only
+like 1 / size.
+--cube-size 65 bakes 65^3 LUTs (about 150 MB in all, against about 30 MB at 33^3).
 """
 
 
@@ -26,8 +35,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                                description=DESCRIPTION,
                                formatter_class=argparse.RawDescriptionHelpFormatter)
     build.add_argument("--output", default="luts", help="LUT folder (default: luts)")
-    build.add_argument("--cube-size", type=int, default=65, choices=range(2, 130),
-                       metavar="N", help="edge of the 3D LUTs, 2-129 (default: 65)")
+    build.add_argument("--cube-size", type=int, default=CUBE_SIZE, choices=range(2, 130),
+                       metavar="N", help=f"edge of the 3D LUTs, 2-129 (default: {CUBE_SIZE})")
     build.add_argument("--grid", type=int, default=97, metavar="N",
                        help="points per axis of the measurement grid (default: 97)")
     build.add_argument("--quiet", action="store_true", help="no progress bar")

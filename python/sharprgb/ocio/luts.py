@@ -2,8 +2,8 @@
 
 For every display/view seen from Linear Sharp RGB, :func:`build_luts` writes
 
-* ``<display>_<view>.cube`` - Resolve .cube: a 1D Sharp Log shaper, then a 65³ 3D LUT;
-* ``<display>_<view>.spi3d`` - a 65³ 3D LUT whose input is Sharp Log (apply
+* ``<display>_<view>.cube`` - Resolve .cube: a 1D Sharp Log shaper, then a 33³ 3D LUT;
+* ``<display>_<view>.spi3d`` - a 33³ 3D LUT whose input is Sharp Log (apply
   ``sharp_log.spi1d`` first);
 * ``<display>_<view>.clf`` - exact (one matrix + the display curve); the ACES views, whose
   fixed functions CLF cannot hold, get an exact ``.ctf`` (OCIO's CLF superset) instead;
@@ -12,6 +12,19 @@ plus the shaper (``sharp_log.spi1d``, exact ``sharp_log.clf``) and each adaptati
 (``<illuminant>_to_d65.spimtx`` and ``.clf``, on Linear Sharp RGB values).  Every file is
 evaluated by OCIO itself (a FileTransform) on a dense grid and compared with the config's
 processor; the errors go into ``manifest.json`` and ``README.md`` beside the files.
+
+Where the 3D LUT error comes from: a display channel is a small difference of large Linear
+Sharp RGB values wherever a color nears the display's gamut edge, and the display curve (a
+power with infinite slope at 0 for Gamma 2.2 / Rec.1886) and the clamp at 0 and 1 bend
+sharply there, in a place no per-channel shaper can line up with the grid.  The error of such
+a cell shrinks only like 1 / size (measured: p99 over unclipped cells 0.025, 0.0096, 0.0052,
+0.0025 at 17³, 33³, 65³, 129³ on Rec.1886), not like 1 / size²; neither a per-view shaper
+range (-12..+3 or -14..+2 stops) nor a power-law shaper changed it, and cutting the range to
+the un-tone-mapped views' +2 stops breaks over-exposed saturated colors.  The cause is the
+matrix: with Sharp-to-display primaries applied before a display-linear log shaper (which a
+.cube cannot hold), a 33³ LUT for sRGB or Display P3 Un-tone-mapped is within 1e-3 on every
+color.  Greys and mild colors interpolate smoothly.  33³ is shipped (about 30 MB): 65³
+quarters the grey error but makes the folder 150 MB (``--cube-size 65`` bakes it).
 """
 
 from __future__ import annotations
@@ -45,12 +58,12 @@ __all__ = [
     "read_manifest",
 ]
 
-#: Edge length of the 3D LUTs.
-CUBE_SIZE = 65
+#: Edge length of the shipped 3D LUTs (33³ keeps luts/ near 30 MB; 65³ would be 150 MB).
+CUBE_SIZE = 33
 #: Entries of the 1D shaper tables (the most the .cube specification allows): the tables are
 #: uniform in *linear* input, so they need this many to follow the log curve near black.
 SHAPER_SIZE = 65536
-#: Points per axis of the measurement grid (in Sharp Log, between the 65³ nodes).
+#: Points per axis of the measurement grid (in Sharp Log, between the LUT nodes).
 MEASURE_STEPS = 97
 #: Exposures (stops) at which the ColorChecker is measured, and the grey ramp's range.
 TYPICAL_STOPS = tuple(range(-8, 3))
@@ -86,6 +99,11 @@ class LutFile:
         grey ramp over -9 ... +5 stops (``None`` for matrices and shapers).
     grey_error
         Largest difference on the grey ramp alone (``None`` for matrices and shapers).
+    interior_error
+        Largest difference over the grid points inside a LUT cell none of whose 8 nodes the
+        display clips (no clamp kink inside the cell; ``None`` for non-display files).
+    interior_p99
+        99th percentile of the same.
     """
 
     name: str
@@ -97,6 +115,8 @@ class LutFile:
     p99_error: float
     typical_error: float | None
     grey_error: float | None = None
+    interior_error: float | None = None
+    interior_p99: float | None = None
 
 
 def lut_stem(display: str, view: str) -> str:
@@ -164,12 +184,14 @@ def _file_cpu(path: Path) -> ocio.CPUProcessor:
 
 def _errors(
     result: np.ndarray, reference: np.ndarray, mask: np.ndarray | None, clip: bool
-) -> tuple[float, float]:
+) -> tuple[float | None, float | None]:
     if clip:
         result, reference = np.clip(result, 0, 1), np.clip(reference, 0, 1)
     error = np.abs(result.astype(np.float64) - reference).max(axis=-1)
     if mask is not None:
         error = error[mask]
+    if error.size == 0:  # e.g. no unclipped cell on a tiny test cube
+        return None, None
     return float(error.max()), float(np.quantile(error, 0.99))
 
 
@@ -309,8 +331,9 @@ def _progress(enabled: bool):
 class _Measurer:
     """Compares a written file, read back by OCIO, with the config's own processor."""
 
-    def __init__(self, config: ocio.Config, steps: int) -> None:
+    def __init__(self, config: ocio.Config, steps: int, cube_size: int = CUBE_SIZE) -> None:
         self.config = config
+        self.cube_size = cube_size
         self.inputs = measurement_inputs(config, steps)
         self.references: dict[tuple, tuple] = {}
         low, high = shaper_range(config)
@@ -326,30 +349,44 @@ class _Measurer:
             grid = _apply(cpu, self.inputs["grid_linear"])
             typical = _apply(cpu, self.inputs["typical_linear"])
             showable = np.all((grid >= 0) & (grid <= 1), axis=-1)
-            self.references[key] = (grid, typical, showable)
+            self.references[key] = (grid, typical, showable, self._unclipped_cells(cpu))
         return self.references[key]
 
-    def __call__(self, lut: LutText, path: Path) -> tuple[float, float, float | None, float | None]:
+    def _unclipped_cells(self, cpu: ocio.CPUProcessor) -> np.ndarray:
+        """Grid points whose LUT cell has all 8 nodes strictly inside (0, 1) on output."""
+        last = self.cube_size - 1
+        low = np.clip(np.floor(self.inputs["grid_log"] * last), 0, last - 1)
+        to_linear = _cpu(self.config, d.SHARP_LOG, d.SCENE_LINEAR)
+        inside = np.ones(len(low), dtype=bool)
+        for corner in np.ndindex(2, 2, 2):
+            node = _apply(cpu, _apply(to_linear, (low + np.array(corner)) / last))
+            inside &= np.all((node > 1e-6) & (node < 1 - 1e-6), axis=-1)
+        return inside
+
+    def __call__(self, lut: LutText, path: Path) -> tuple[float | None, ...]:
         cpu = _file_cpu(path)
         if lut.display is not None:
-            grid_ref, typical_ref, showable = self._display_reference(lut.display, lut.view)
+            grid_ref, typical_ref, showable, interior = self._display_reference(
+                lut.display, lut.view)
             log_input = lut.input == d.SHARP_LOG
             grid = self.inputs["grid_log" if log_input else "grid_linear"]
             typical = self.inputs["typical_log" if log_input else "typical_linear"]
-            max_error, p99 = _errors(_apply(cpu, grid), grid_ref, showable, clip=True)
+            grid_out = _apply(cpu, grid)
+            max_error, p99 = _errors(grid_out, grid_ref, showable, clip=True)
+            interior_error, interior_p99 = _errors(grid_out, grid_ref, interior, clip=True)
             typical_out = _apply(cpu, typical)
             typical_error, _ = _errors(typical_out, typical_ref, None, clip=True)
             greys = self.inputs["greys"]
             grey_error, _ = _errors(typical_out[greys], typical_ref[greys], None, clip=True)
-            return max_error, p99, typical_error, grey_error
+            return max_error, p99, typical_error, grey_error, interior_error, interior_p99
         if lut.look is not None:
             look = ocio.LookTransform(d.SCENE_LINEAR, d.SCENE_LINEAR, lut.look)
             reference = _apply(_cpu(self.config, look), self.cube)
             max_error, p99 = _errors(_apply(cpu, self.cube), reference, None, clip=False)
-            return max_error, p99, None, None
+            return max_error, p99, None, None, None, None
         reference = _apply(_cpu(self.config, d.SCENE_LINEAR, d.SHARP_LOG), self.ramp)
         max_error, p99 = _errors(_apply(cpu, self.ramp), reference, None, clip=False)
-        return max_error, p99, None, None
+        return max_error, p99, None, None, None, None
 
 
 def build_luts(
@@ -363,7 +400,7 @@ def build_luts(
     output
         The LUT folder (created if needed).
     cube_size
-        Edge of the 3D LUTs (65 for the shipped ones).
+        Edge of the 3D LUTs (:data:`CUBE_SIZE` for the shipped ones).
     progress
         Show a rich progress bar.
     steps
@@ -385,15 +422,14 @@ def build_luts(
     with _progress(progress) as bar:
         task = bar.add_task("baking LUTs", total=None)
         texts = lut_texts(config, cube_size)
-        measure = _Measurer(config, steps)
+        measure = _Measurer(config, steps, cube_size)
         bar.update(task, total=len(texts), completed=0)
         for lut in texts:
             bar.update(task, description=lut.name)
             path = write_text(folder / lut.name, lut.text)
-            max_error, p99, typical, grey = measure(lut, path)
+            errors = [_round(value) for value in measure(lut, path)]
             results.append(LutFile(lut.name, lut.kind, lut.input, lut.output,
-                                   sha256_of(lut.text), _round(max_error), _round(p99),
-                                   _round(typical), _round(grey)))
+                                   sha256_of(lut.text), *errors))
             bar.advance(task)
     _write_manifest(folder, results, cube_size, steps)
     for name in previous - {r.name for r in results}:  # files an older build wrote
@@ -412,6 +448,8 @@ def _write_manifest(folder: Path, results: list[LutFile], cube_size: int, steps:
                               "grid points whose processor output the display can show",
             "typical": "ColorChecker N Ohta prefiltered for D65 at -8..+2 stops, greys at "
                        "-9..+5 stops",
+            "interior": "the grid points inside a LUT cell none of whose 8 nodes the display "
+                        "clips (no clamp kink inside the cell)",
         },
         "files": [asdict(result) for result in results],
     }
@@ -448,21 +486,36 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "  over the colors the display can show; both outputs clamped to [0, 1].",
         "* **typical**: the ColorChecker N Ohta prefiltered for D65 at -8 to +2 stops, and",
         "  greys from -9 to +5 stops; **greys**: the greys alone.",
+        f"* **interior**, **interior p99**: the grid points inside a {cube_size}³ cell none of",
+        "  whose 8 nodes the display clips (no clamp kink inside the cell).",
         "* Matrices: a 17³ grid over [0, 4]; the shaper: a ramp over its whole range.",
         "",
-        "Linear Sharp RGB is much wider than the displays, so a display channel is the",
-        "difference of large Sharp values; in log coordinates that difference bends sharply",
-        f"where it nears zero, which a {cube_size}³ grid cannot follow.  Greys and ordinary",
-        "colors stay close; saturated colors near the display's gamut edge do not.  Use the",
-        "exact CLF/CTF wherever the host reads one.",
+        "## Where the error comes from",
         "",
-        "| file | kind | input | output | max | p99 | typical | greys |",
-        "|---|---|---|---|---|---|---|---|",
+        "Linear Sharp RGB is much wider than the displays, so near a display's gamut edge a",
+        "display channel is a small difference of large Sharp values.  There the display curve",
+        "(a power whose slope is infinite at 0 for Gamma 2.2 and Rec.1886) and the clamp at 0",
+        "and 1 bend sharply along a surface that no per-channel shaper can line up with the",
+        "grid, so those cells err by up to a third of the code range, and the error falls only",
+        "like 1 / size (on Rec.1886, p99 over unclipped cells: 0.025, 0.0096, 0.0052, 0.0025",
+        "at 17³, 33³, 65³, 129³).  Changing the shaper's range (-12..+3 or -14..+2 stops) or",
+        "using a power-law shaper did not help.  The matrix is the cause: applying the",
+        "Sharp-to-display matrix first, then a display-linear log shaper (a .cube cannot hold",
+        "a matrix), a 33³ LUT for sRGB or Display P3 Un-tone-mapped is within 1e-3 on every",
+        "color.  Greys are smooth: within about",
+        f"{_format(max((r.grey_error or 0) for r in results))}"
+        f" at {cube_size}³ (5e-4 to 1.6e-3 at 65³; `sharprgb luts build --cube-size 65` bakes",
+        "those, about 150 MB in all).  Use the exact CLF/CTF wherever the host reads one.",
+        "",
+        "| file | kind | input | output | max | p99 | typical | greys | interior "
+        "| interior p99 |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in results:
         lines.append(
             f"| `{r.name}` | {r.kind} | {r.input} | {r.output} | {_format(r.max_error)} | "
-            f"{_format(r.p99_error)} | {_format(r.typical_error)} | {_format(r.grey_error)} |"
+            f"{_format(r.p99_error)} | {_format(r.typical_error)} | {_format(r.grey_error)} | "
+            f"{_format(r.interior_error)} | {_format(r.interior_p99)} |"
         )
     return "\n".join(lines) + "\n"
 
