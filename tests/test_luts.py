@@ -19,12 +19,15 @@ from sharprgb.ocio import definitions as d
 from sharprgb.ocio.config import build_config
 from sharprgb.ocio.luts import (
     CUBE_SIZE,
+    CURVE_SIZE,
+    DISPLAY_SHAPER,
     bake_display_view,
     lut_stem,
     lut_texts,
     read_manifest,
     shaper_range,
 )
+from sharprgb.spaces import COLOR_SPACES
 from test_ocio_config import same_up_to_rounding
 
 REPO = Path(__file__).resolve().parents[1]
@@ -40,6 +43,14 @@ GREY_BOUND = 4e-3       # 33³ 3D LUTs on greys from -9 to +5 stops (measured 3.
 P99_BOUND = 0.15        # 33³, 99th percentile over every color the display shows (0.13)
 MAX_BOUND = 0.4         # 33³, worst color the display shows (measured 0.33)
 INTERIOR_P99_BOUND = 0.03  # 33³, p99 over cells the display clips nowhere (measured 0.023)
+#: matrix + 1D chains (.spimtx, display_shaper.spi1d, .spi1d) on the build's grid and colors
+#: (measured 2.6e-6), and on display-linear ramps down to 1e-10 (measured 5.4e-5, Rec.1886).
+CHAIN_BOUND = 2e-5
+CHAIN_TOE_BOUND = 1e-4
+#: Which space of sharprgb.spaces holds each display's primaries (the independent matrix).
+DISPLAY_PRIMARIES = {"sRGB - Display": "srgb", "Display P3 - Display": "p3-d65",
+                     "Gamma 2.2 Rec.709 - Display": "srgb",
+                     "Rec.1886 Rec.709 - Display": "srgb"}
 #: The issue's target for greys, met at 65³ (measured 5e-4 to 1.6e-3).
 GREY_TARGET_65 = 2e-3
 
@@ -92,12 +103,18 @@ def test_every_display_view_is_baked(manifest: dict) -> None:
         for view in display.views:
             outputs = [f for f in manifest["files"] if f["output"] == f"{display.name} / {view}"]
             kinds = sorted(f["kind"] for f in outputs)
-            assert kinds == ["3D LUT", "3D LUT + shaper", "exact"], (display.name, view)
+            expected = ["3D LUT", "3D LUT + shaper", "exact"]
+            if view == "Un-tone-mapped":  # a matrix and a per-channel curve: a 1D route
+                expected.append("matrix + 1D")
+                assert lut_stem(display.name, view) + ".spimtx" in names
+            assert kinds == expected, (display.name, view)
     for illuminant in d.ADAPTATION_ILLUMINANTS:
         stem = illuminant.lower().replace("-", "_") + "_to_d65"
         assert {f"{stem}.spimtx", f"{stem}.clf"} <= names
     assert {"sharp_log.spi1d", "sharp_log.clf", "srgb_display_un_tone_mapped.clf",
-            "srgb_display_aces_1_0_sdr_video.ctf"} <= names
+            "srgb_display_aces_1_0_sdr_video.ctf", DISPLAY_SHAPER} <= names
+    # The ACES tone scale mixes channels: no matrix + 1D chain can hold it.
+    assert not any("aces" in name and name.endswith(".spimtx") for name in names)
 
 
 def test_written_errors_are_within_the_stated_bounds(manifest: dict) -> None:
@@ -106,6 +123,11 @@ def test_written_errors_are_within_the_stated_bounds(manifest: dict) -> None:
             assert entry["max_error"] <= EXACT_BOUND, entry
         elif entry["kind"] == "shaper":
             assert entry["max_error"] <= SHAPER_BOUND, entry
+        elif entry["kind"] == "matrix + 1D":
+            stem = entry["name"].removesuffix(".spi1d")
+            assert entry["chain"] == [f"{stem}.spimtx", DISPLAY_SHAPER], entry
+            for key in ("max_error", "p99_error", "typical_error", "grey_error"):
+                assert entry[key] <= CHAIN_BOUND, (key, entry)
         else:
             assert entry["typical_error"] <= TYPICAL_BOUND, entry
             assert entry["grey_error"] <= GREY_BOUND, entry
@@ -204,3 +226,43 @@ def test_luts_command(tmp_path: Path, capsys) -> None:
     assert {f["name"] for f in written["files"]} == {
         p.name for p in output.iterdir()} - {"README.md", "manifest.json"}
     assert main(["luts", "build", "--output", str(output), "--grid", "1", "--quiet"]) == 2
+
+
+def chain_cpus(stem: str) -> list[ocio.CPUProcessor]:
+    """The matrix + 1D chain, one processor per file (as a host's nodes apply them)."""
+    return [file_cpu(LUTS / name) for name in (f"{stem}.spimtx", DISPLAY_SHAPER, f"{stem}.spi1d")]
+
+
+def test_matrix_and_1d_chains_follow_the_views(config: ocio.Config) -> None:
+    """Each chain against the view, down to display-linear 1e-10 and outside [0, 1]."""
+    rng = np.random.default_rng(11)
+    toe = np.geomspace(1e-10, 1.0, 4000)
+    display_linear = np.concatenate([
+        np.stack([toe, rng.permutation(toe), rng.permutation(toe)], -1),
+        rng.uniform(-0.5, 2.0, (2000, 3)),  # out of the display's range: clamped, like it
+    ])
+    for display, key in DISPLAY_PRIMARIES.items():
+        stem = lut_stem(display, "Un-tone-mapped")
+        # Independently of the config: colour-science's primaries in sharprgb.spaces.
+        to_display = (COLOR_SPACES[key].matrix_from_XYZ_D65
+                      @ np.linalg.inv(COLOR_SPACES["sharp"].matrix_from_XYZ_D65))
+        spimtx = np.loadtxt(LUTS / f"{stem}.spimtx")
+        np.testing.assert_allclose(spimtx[:, :3], to_display, atol=1e-9)
+        assert not spimtx[:, 3].any()
+        sharp = display_linear @ np.linalg.inv(to_display).T
+        transform = ocio.DisplayViewTransform("Linear Sharp RGB", display, "Un-tone-mapped")
+        reference = run(config.getProcessor(transform).getDefaultCPUProcessor(), sharp)
+        values = sharp
+        for cpu in chain_cpus(stem):
+            values = run(cpu, values)
+        assert values.min() >= 0 and values.max() <= 1  # the tables clamp
+        error = np.abs(values - np.clip(reference, 0, 1))
+        assert error.max() < CHAIN_TOE_BOUND, (display, error.max())
+        # The shaper is what makes the toe work: one table over display-linear [0, 1] with
+        # as many entries misses the Gamma 2.2 / Rec.1886 powers near 0 by 2e-3 to 3e-3.
+        if display.startswith(("Gamma", "Rec.1886")):
+            view = config.getProcessor(transform).getDefaultCPUProcessor()
+            nodes = np.linspace(0.0, 1.0, CURVE_SIZE)
+            table = run(view, np.outer(nodes, np.ones(3)) @ np.linalg.inv(to_display).T)
+            exact = run(view, np.outer(toe, np.ones(3)) @ np.linalg.inv(to_display).T)
+            assert np.abs(np.interp(toe, nodes, table[:, 0]) - exact[:, 0]).max() > 1e-3

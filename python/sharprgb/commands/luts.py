@@ -12,9 +12,11 @@ DESCRIPTION = """\
 Bake, for every display/view seen from Linear Sharp RGB, a Resolve .cube (65536-entry Sharp
 Log shaper + 33^3 3D LUT), a .spi3d (input Sharp Log; apply sharp_log.spi1d first) and an
 exact .clf (or .ctf for the ACES views); the Sharp Log shaper; and each adaptation matrix as
-.spimtx and .clf.  Each file is read back by OCIO and compared with the config on a dense
-grid; the errors (overall, ColorChecker, greys, and cells free of display clipping) go into
-manifest.json and README.md in the output folder.
+.spimtx and .clf.  For the Un-tone-mapped views (a matrix and a per-channel curve) also a
+near-exact chain for OCIO v1 hosts: <view>.spimtx, display_shaper.spi1d, <view>.spi1d.
+Each file is read back by OCIO and compared with the config on a dense grid; the errors
+(overall, ColorChecker, greys, and cells free of display clipping) go into manifest.json and
+README.md in the output folder.
 
 The 3D LUTs are close on greys (2e-3 to 3e-3 at 33^3, 5e-4 to 1.6e-3 at 65^3) but not
 near the display's gamut edge, where a display channel is a small difference of large Sharp

@@ -8,6 +8,16 @@ For every display/view seen from Linear Sharp RGB, :func:`build_luts` writes
 * ``<display>_<view>.clf`` - exact (one matrix + the display curve); the ACES views, whose
   fixed functions CLF cannot hold, get an exact ``.ctf`` (OCIO's CLF superset) instead;
 
+and, for every view that is a matrix followed by a per-channel curve (the Un-tone-mapped
+views), a near-exact chain for OCIO v1 hosts and other file chainers:
+
+* ``<display>_<view>.spimtx`` - Linear Sharp RGB to the display's linear primaries (the
+  config's own matrix), then the shared ``display_shaper.spi1d`` (display-linear x^(1/8)),
+  then ``<display>_<view>.spi1d`` - the display curve, baked against the shaper's own
+  piecewise-linear table so that the two 1D lookups together follow the curve within 1e-4
+  down to display-linear 1e-10 (a single table uniform in display-linear cannot: Gamma 2.2
+  and Rec.1886 are powers whose slope is infinite at 0);
+
 plus the shaper (``sharp_log.spi1d``, exact ``sharp_log.clf``) and each adaptation's matrix
 (``<illuminant>_to_d65.spimtx`` and ``.clf``, on Linear Sharp RGB values).  Every file is
 evaluated by OCIO itself (a FileTransform) on a dense grid and compared with the config's
@@ -47,6 +57,10 @@ __all__ = [
     "CUBE_SIZE",
     "SHAPER_SIZE",
     "MEASURE_STEPS",
+    "CURVE_SIZE",
+    "DISPLAY_SHAPER_POWER",
+    "DISPLAY_SHAPER",
+    "matrix_and_curve",
     "LutFile",
     "lut_stem",
     "shaper_range",
@@ -63,6 +77,10 @@ CUBE_SIZE = 33
 #: Entries of the 1D shaper tables (the most the .cube specification allows): the tables are
 #: uniform in *linear* input, so they need this many to follow the log curve near black.
 SHAPER_SIZE = 65536
+#: Entries of the display-linear shaper and of each display curve (the matrix + 1D chains).
+CURVE_SIZE = 65536
+#: The display shaper is display-linear ** (1 / DISPLAY_SHAPER_POWER) on [0, 1].
+DISPLAY_SHAPER_POWER = 8
 #: Points per axis of the measurement grid (in Sharp Log, between the LUT nodes).
 MEASURE_STEPS = 97
 #: Exposures (stops) at which the ColorChecker is measured, and the grey ramp's range.
@@ -71,6 +89,14 @@ GREY_STOPS = (-9.0, 5.0)
 
 CLF = "Academy/ASC Common LUT Format"
 CTF = "Color Transform Format"
+#: File name of the shaper shared by the matrix + 1D chains.
+DISPLAY_SHAPER = "display_shaper.spi1d"
+#: What the display shaper takes and produces (the manifest's input / output).
+DISPLAY_LINEAR = "display-linear"
+DISPLAY_SHAPED = f"display-linear ^ (1/{DISPLAY_SHAPER_POWER})"
+#: Per-channel transforms a display curve may be made of (no 3D mixing, no fixed functions).
+_PER_CHANNEL = (ocio.ExponentTransform, ocio.ExponentWithLinearTransform, ocio.RangeTransform,
+                ocio.LogTransform, ocio.LogAffineTransform, ocio.LogCameraTransform)
 
 
 @dataclass(frozen=True)
@@ -82,7 +108,9 @@ class LutFile:
     name
         File name inside the LUT folder.
     kind
-        ``3D LUT + shaper``, ``3D LUT``, ``exact``, ``shaper`` or ``matrix``.
+        ``3D LUT + shaper``, ``3D LUT``, ``exact``, ``matrix + 1D`` (a display curve, measured
+        as the chain ``<stem>.spimtx``, ``display_shaper.spi1d``, ``<stem>.spi1d``),
+        ``shaper`` or ``matrix``.
     input
         What the file expects: ``Linear Sharp RGB`` or ``Sharp Log``.
     output
@@ -104,6 +132,8 @@ class LutFile:
         display clips (no clamp kink inside the cell; ``None`` for non-display files).
     interior_p99
         99th percentile of the same.
+    chain
+        For ``matrix + 1D``: the files to apply before this one, in order.
     """
 
     name: str
@@ -117,6 +147,7 @@ class LutFile:
     grey_error: float | None = None
     interior_error: float | None = None
     interior_p99: float | None = None
+    chain: list[str] | None = None
 
 
 def lut_stem(display: str, view: str) -> str:
@@ -261,6 +292,72 @@ def _spi1d_shaper(config: ocio.Config) -> str:
     return "\n".join(lines)
 
 
+def matrix_and_curve(
+    processor: ocio.Processor,
+) -> tuple[ocio.MatrixTransform, ocio.GroupTransform] | None:
+    """Split an optimized processor into its leading matrix and a per-channel curve.
+
+    ``None`` when the processor is not a matrix followed by per-channel transforms only (the
+    ACES views: their tone scale mixes channels), or when the curve does not take
+    display-linear 0 and 1 to code values 0 and 1 (the 1D tables cover [0, 1] and clamp).
+
+    Examples
+    --------
+    >>> config = build_config()
+    >>> view = ocio.DisplayViewTransform("Linear Sharp RGB", "sRGB - Display", "Un-tone-mapped")
+    >>> matrix, curve = matrix_and_curve(config.getProcessor(view))
+    >>> type(list(curve)[0]).__name__
+    'ExponentWithLinearTransform'
+    """
+    group = processor.getOptimizedProcessor(ocio.OPTIMIZATION_DEFAULT).createGroupTransform()
+    transforms = list(group)
+    if len(transforms) < 2 or not isinstance(transforms[0], ocio.MatrixTransform):
+        return None
+    if any(transforms[0].getOffset()) or not all(
+            isinstance(t, _PER_CHANNEL) for t in transforms[1:]):
+        return None
+    curve = ocio.GroupTransform(transforms[1:])
+    ends = _apply(ocio.Config.CreateRaw().getProcessor(curve).getDefaultCPUProcessor(),
+                  np.array([[0.0] * 3, [1.0] * 3]))
+    if np.abs(ends - [[0.0], [1.0]]).max() > 1e-4:
+        return None
+    return transforms[0], curve
+
+
+def _spi1d(values: np.ndarray) -> tuple[str, np.ndarray]:
+    """A .spi1d over [0, 1] holding ``values`` ((n,) or (n, 3)) and the values as written."""
+    values = np.atleast_2d(np.asarray(values, dtype=np.float64).T).T
+    if np.all(values == values[:, :1]):
+        values = values[:, :1]
+    rows = [" ".join(f"{v:.7f}" for v in row) for row in values]
+    lines = ["Version 1", "From 0 1", f"Length {len(rows)}", f"Components {values.shape[1]}",
+             "{", *(f"    {row}" for row in rows), "}", ""]
+    written = np.array([[float(v) for v in row.split()] for row in rows])
+    return "\n".join(lines), written
+
+
+def _display_shaper() -> tuple[str, np.ndarray]:
+    """``display_shaper.spi1d`` and its node values as written."""
+    nodes = np.linspace(0.0, 1.0, CURVE_SIZE) ** (1.0 / DISPLAY_SHAPER_POWER)
+    text, written = _spi1d(nodes)
+    return text, written[:, 0]
+
+
+def _display_curve(config: ocio.Config, curve: ocio.GroupTransform, shaper: np.ndarray) -> str:
+    """The display curve as a .spi1d on the display shaper's output.
+
+    Node ``j`` holds the curve at the display-linear value the shaper's *interpolated* table
+    maps to ``j / (n - 1)``, so shaper lookup followed by this lookup is the curve up to this
+    table's interpolation alone (smooth: the shaper straightens the power's toe).
+    """
+    linear_nodes = np.linspace(0.0, 1.0, len(shaper))
+    shaped = np.linspace(0.0, 1.0, CURVE_SIZE)
+    linear = np.interp(shaped, shaper, linear_nodes)
+    encoded = _apply(_cpu(config, curve), np.repeat(linear[:, None], 3, axis=1))
+    # The table's ends are the display's code range (OCIO's float pow gives 1 + 7e-6 at 1).
+    return _spi1d(np.clip(encoded.astype(np.float64), 0.0, 1.0))[0]
+
+
 def _spimtx(matrix: np.ndarray) -> str:
     rows = [" ".join(f"{v:.12g}" for v in (*row, 0.0)) for row in np.asarray(matrix)]
     return "\n".join(rows) + "\n"
@@ -278,6 +375,10 @@ class LutText:
     display: str | None = None
     view: str | None = None
     look: str | None = None
+    #: Files applied, each as its own FileTransform, before this one (matrix + 1D chains).
+    chain: tuple[str, ...] = ()
+    #: The config's transform a matrix or the display shaper is measured against.
+    reference: ocio.Transform | None = None
 
 
 def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> list[LutText]:
@@ -292,6 +393,7 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
     """
     config = config or build_config()
     texts: list[LutText] = []
+    shaper_text, shaper = _display_shaper()
     for display in d.DISPLAYS:
         for view in display.views:
             label = f"{display.name} / {view}"
@@ -303,11 +405,28 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
                 else:
                     kind, input_ = "exact", d.SCENE_LINEAR
                 texts.append(LutText(name, text, kind, input_, label, display.name, view))
+            processor = config.getProcessor(
+                ocio.DisplayViewTransform(d.SCENE_LINEAR, display.name, view))
+            split = matrix_and_curve(processor)
+            if split is None:  # the ACES views: no matrix + per-channel curve exists
+                continue
+            matrix, curve = split
+            stem = lut_stem(display.name, view)
+            values = np.array(matrix.getMatrix()).reshape(4, 4)[:3, :3]
+            texts.append(LutText(f"{stem}.spimtx", _spimtx(values), "matrix", d.SCENE_LINEAR,
+                                 f"{display.name}, {DISPLAY_LINEAR}", reference=matrix))
+            texts.append(LutText(f"{stem}.spi1d", _display_curve(config, curve, shaper),
+                                 "matrix + 1D", d.SCENE_LINEAR, label, display.name, view,
+                                 chain=(f"{stem}.spimtx", DISPLAY_SHAPER)))
     to_log = config.getProcessor(d.SCENE_LINEAR, d.SHARP_LOG)
     texts.append(LutText("sharp_log.spi1d", _spi1d_shaper(config), "shaper", d.SCENE_LINEAR,
                          d.SHARP_LOG))
     texts.append(LutText("sharp_log.clf", _exact_clf(config, to_log), "exact", d.SCENE_LINEAR,
                          d.SHARP_LOG))
+    exponent = ocio.ExponentTransform([DISPLAY_SHAPER_POWER] * 3 + [1],
+                                      direction=ocio.TRANSFORM_DIR_INVERSE)
+    texts.append(LutText(DISPLAY_SHAPER, shaper_text, "shaper", DISPLAY_LINEAR, DISPLAY_SHAPED,
+                         reference=exponent))
     for adaptation in standard_adaptations():
         stem = f"{adaptation.slug}_to_d65"
         output = f"{d.SCENE_LINEAR}, {adaptation.look_name}"
@@ -339,6 +458,10 @@ class _Measurer:
         low, high = shaper_range(config)
         ramp = np.concatenate([np.linspace(low, 1e-4, 1001), np.geomspace(1e-4, high, 20001)])
         self.ramp = np.repeat(ramp[:, None], 3, axis=1).astype(np.float32)
+        # The display shaper follows x^(1/8) above 1e-4; below, its table is straight and the
+        # curve files, baked against that table, compensate (the chains are measured whole).
+        display_ramp = np.linspace(1e-4, 1.0, 20001)
+        self.display_ramp = np.repeat(display_ramp[:, None], 3, axis=1).astype(np.float32)
         axis = np.linspace(0.0, 4.0, 17)
         self.cube = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
 
@@ -365,12 +488,17 @@ class _Measurer:
 
     def __call__(self, lut: LutText, path: Path) -> tuple[float | None, ...]:
         cpu = _file_cpu(path)
+        # Each file of a chain is its own processor, as in a host's node chain (one OCIO
+        # processor would resample the two 1D LUTs into one).
+        before = [_file_cpu(path.parent / name) for name in lut.chain]
         if lut.display is not None:
             grid_ref, typical_ref, showable, interior = self._display_reference(
                 lut.display, lut.view)
             log_input = lut.input == d.SHARP_LOG
             grid = self.inputs["grid_log" if log_input else "grid_linear"]
             typical = self.inputs["typical_log" if log_input else "typical_linear"]
+            for step in before:
+                grid, typical = _apply(step, grid), _apply(step, typical)
             grid_out = _apply(cpu, grid)
             max_error, p99 = _errors(grid_out, grid_ref, showable, clip=True)
             interior_error, interior_p99 = _errors(grid_out, grid_ref, interior, clip=True)
@@ -378,7 +506,14 @@ class _Measurer:
             typical_error, _ = _errors(typical_out, typical_ref, None, clip=True)
             greys = self.inputs["greys"]
             grey_error, _ = _errors(typical_out[greys], typical_ref[greys], None, clip=True)
+            if lut.chain:  # no LUT cells: "interior" means nothing for 1D tables
+                interior_error = interior_p99 = None
             return max_error, p99, typical_error, grey_error, interior_error, interior_p99
+        if lut.reference is not None:
+            values = self.cube if lut.kind == "matrix" else self.display_ramp
+            reference = _apply(_cpu(self.config, lut.reference), values)
+            max_error, p99 = _errors(_apply(cpu, values), reference, None, clip=False)
+            return max_error, p99, None, None, None, None
         if lut.look is not None:
             look = ocio.LookTransform(d.SCENE_LINEAR, d.SCENE_LINEAR, lut.look)
             reference = _apply(_cpu(self.config, look), self.cube)
@@ -424,12 +559,13 @@ def build_luts(
         texts = lut_texts(config, cube_size)
         measure = _Measurer(config, steps, cube_size)
         bar.update(task, total=len(texts), completed=0)
-        for lut in texts:
+        paths = [write_text(folder / lut.name, lut.text) for lut in texts]  # chains need all
+        for lut, path in zip(texts, paths, strict=True):
             bar.update(task, description=lut.name)
-            path = write_text(folder / lut.name, lut.text)
             errors = [_round(value) for value in measure(lut, path)]
             results.append(LutFile(lut.name, lut.kind, lut.input, lut.output,
-                                   sha256_of(lut.text), *errors))
+                                   sha256_of(lut.text), *errors,
+                                   chain=list(lut.chain) or None))
             bar.advance(task)
     _write_manifest(folder, results, cube_size, steps)
     for name in previous - {r.name for r in results}:  # files an older build wrote
@@ -475,6 +611,20 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         f"  {SHAPER_SIZE}-entry Sharp Log shaper, then a {cube_size}³ 3D LUT.",
         "* OCIO v1 hosts (older Nuke, Katana, Mari; Unreal 4.27): `sharp_log.spi1d` then",
         "  `*.spi3d` (the 3D LUT takes Sharp Log: (log2 x + 9) / 15, linear toe below 2^-7).",
+        "* OCIO v1 hosts and others that chain files, Un-tone-mapped views, near-exact:",
+        "  `<display>_<view>.spimtx` (Linear Sharp RGB to the display's linear primaries),",
+        f"  then `{DISPLAY_SHAPER}` (display-linear x^(1/{DISPLAY_SHAPER_POWER}) on [0, 1]), then",
+        "  `<display>_<view>.spi1d` (the display curve, baked against the shaper's table), each",
+        "  its own file node (kind *matrix + 1D*; the row of the `.spi1d` measures all three;",
+        "  the tests hold them within 1e-4 of the view down to display-linear 1e-10, where a",
+        "  single 65536-entry table uniform in display-linear errs by 2e-3 to 3e-3 on the",
+        "  Gamma 2.2 and Rec.1886 powers, whose slope is infinite at 0).",
+        "  The 1D tables clamp to [0, 1] where the view mirrors negatives and passes values",
+        "  over 1: the same once the display clips.  Apply them as three nodes: OCIO 2 folds",
+        "  two 1D tables in one processor into one resampled table (error up to 3e-3; OCIO 2",
+        "  hosts should read the `.clf` anyway).  The ACES views have no such route: their",
+        "  tone scale (the RRT/ODT) mixes the channels, so no per-channel curve after a matrix",
+        "  can hold it; use the exact `*.ctf` (or the 3D LUTs).",
         "* OCIO 2.x, Flame and other CLF readers: `*.clf`, exact (one matrix and the display",
         "  curve); the ACES views, whose fixed functions CLF cannot express, as exact `*.ctf`.",
         "* White balance to D65 (the config's looks): `*_to_d65.spimtx` or `.clf`, applied to",
@@ -488,7 +638,12 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "  greys from -9 to +5 stops; **greys**: the greys alone.",
         f"* **interior**, **interior p99**: the grid points inside a {cube_size}³ cell none of",
         "  whose 8 nodes the display clips (no clamp kink inside the cell).",
-        "* Matrices: a 17³ grid over [0, 4]; the shaper: a ramp over its whole range.",
+        "* *matrix + 1D*: the same grid and colors through the three files, each read by OCIO",
+        "  as its own FileTransform (as host nodes apply them).",
+        "* Matrices: a 17³ grid over [0, 4] against the config's matrix; `sharp_log.spi1d`: a",
+        f"  ramp over its whole range; `{DISPLAY_SHAPER}`: against x^(1/{DISPLAY_SHAPER_POWER})"
+        " over",
+        "  display-linear [1e-4, 1] (below, its table is straight by design).",
         "",
         "## Where the error comes from",
         "",
@@ -502,7 +657,8 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "using a power-law shaper did not help.  The matrix is the cause: applying the",
         "Sharp-to-display matrix first, then a display-linear log shaper (a .cube cannot hold",
         "a matrix), a 33³ LUT for sRGB or Display P3 Un-tone-mapped is within 1e-3 on every",
-        "color.  Greys are smooth: within about",
+        "color; the *matrix + 1D* chains take that route to its end and need no 3D LUT at all.",
+        "Greys are smooth: within about",
         f"{_format(max((r.grey_error or 0) for r in results))}"
         f" at {cube_size}³ (5e-4 to 1.6e-3 at 65³; `sharprgb luts build --cube-size 65` bakes",
         "those, about 150 MB in all).  Use the exact CLF/CTF wherever the host reads one.",
