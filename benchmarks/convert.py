@@ -3,7 +3,8 @@
 Writes a 4K (3840x2160) RGBA half-float EXR (zip) in a temporary folder, converts it with
 both tools through ``ocio/config.ocio`` - a matrix (ACEScg -> Linear Sharp RGB) and a curve
 (ACEScg -> sRGB Encoded Rec.709 (sRGB)) - and prints best-of-N times, the speed ratio
-oiiotool time / sharprgb time (target >= 0.9) and how far apart the two outputs are.
+oiiotool time / sharprgb time (target >= 0.9) and how far apart the two outputs are.  The
+runs of the three are interleaved, so a burst of load on a shared machine hits each alike.
 
     .venv/bin/python benchmarks/convert.py [--repeats 3] [--width 3840 --height 2160]
 """
@@ -46,13 +47,15 @@ def make_image(path: Path, width: int, height: int) -> None:
     out.close()
 
 
-def best_of(function, repeats: int) -> float:
-    times = []
+def best_of(functions: dict[str, object], repeats: int) -> dict[str, float]:
+    """Best time of each function, the runs interleaved so a load burst hits all alike."""
+    times: dict[str, list[float]] = {name: [] for name in functions}
     for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+        for name, function in functions.items():
+            start = time.perf_counter()
+            function()
+            times[name].append(time.perf_counter() - start)
+    return {name: min(values) for name, values in times.items()}
 
 
 def pixels_of(path: Path) -> np.ndarray:
@@ -84,11 +87,13 @@ def main() -> None:
                          "--colorconvert", src, dst, "-o", str(theirs)]
             cli_args = [sharprgb, "convert", str(source), str(command), "--from", src,
                         "--to", dst, "--config", str(CONFIG)]
-            library = best_of(lambda s=src, d=dst, o=ours: convert_image(
-                source, o, s, d, config=config), args.repeats)
-            tool = best_of(lambda a=oiio_args: subprocess.run(a, check=True), args.repeats)
-            cli = best_of(lambda a=cli_args: subprocess.run(a, check=True,
-                                                            capture_output=True), args.repeats)
+            best = best_of({
+                "library": lambda s=src, d=dst, o=ours: convert_image(source, o, s, d,
+                                                                      config=config),
+                "tool": lambda a=oiio_args: subprocess.run(a, check=True),
+                "cli": lambda a=cli_args: subprocess.run(a, check=True, capture_output=True),
+            }, args.repeats)
+            library, tool, cli = best["library"], best["tool"], best["cli"]
             difference = np.abs(pixels_of(ours) - pixels_of(theirs)).max()
             print(f"\n{src} -> {dst}")
             print(f"  oiiotool --colorconvert     {tool:7.3f} s")

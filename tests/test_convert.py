@@ -176,3 +176,129 @@ def test_convert_command(tmp_path: Path, image, capsys) -> None:
                  "--to", "ACEScg"]) == 2
     assert "image not found" in capsys.readouterr().err
     assert main(["convert", str(source), str(output), "--to", "ACEScg", "--view", "Raw"]) == 2
+
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def _xy(XYZ: np.ndarray) -> np.ndarray:
+    return XYZ[..., :2] / XYZ.sum(axis=-1, keepdims=True)
+
+
+def _expected_chromaticities() -> dict[str, tuple[float, ...]]:
+    """Independent values: sharprgb.spaces / colour-science, for every space the config has."""
+    from sharprgb.ocio import definitions as d
+    from sharprgb.ocio.adaptation import standard_adaptations
+    from sharprgb.spaces import COLOR_SPACES
+
+    def of(key: str) -> tuple[float, ...]:
+        space = COLOR_SPACES[key]
+        return (*np.ravel(space.primaries), *space.white_xy)
+
+    # CIE XYZ as RGB: the EXR convention, (1, 1, 1) is equal-energy white.
+    xyz = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1 / 3, 1 / 3)
+    # Sharp with E white: colour's CAT_SHARP, unadapted; (1, 1, 1) is what its inverse gives.
+    sharp_e_inverse = np.linalg.inv(colour.adaptation.CAT_SHARP)
+    sharp_e = (*_xy(sharp_e_inverse.T).ravel(), *_xy(sharp_e_inverse @ np.ones(3)))
+
+    def aces(space: colour.RGB_Colourspace) -> tuple[float, ...]:
+        # ACES files carry the standard, unadapted primaries and the ACES white.
+        return (*np.ravel(space.primaries), *space.whitepoint)
+
+    special = {"xyz": xyz, "sharp-e": sharp_e,
+               "aces2065-1": aces(colour.models.RGB_COLOURSPACE_ACES2065_1),
+               "acescg": aces(colour.models.RGB_COLOURSPACE_ACESCG)}
+    table = {d.DISPLAY_REFERENCE.name: xyz}
+    for definition in d.SCENE_SPACES:
+        if definition.space is not None:
+            table[definition.ocio_name] = special.get(definition.space) or of(definition.space)
+    for display in d.DISPLAYS:
+        table[display.name] = of(display.space)
+        for view in display.views:
+            table[f"{display.name} ({view})"] = of(display.space)  # baked output spaces
+            table[f"{display.name} / {view}"] = of(display.space)
+    sharp_inverse = np.linalg.inv(SHARP)
+    for adaptation in standard_adaptations():
+        # Von Kries gains 1 / (Sharp RGB of the scene white), then Sharp -> XYZ: (1, 1, 1)
+        # lands on this white; the primaries stay Sharp's.
+        gains = 1 / (SHARP @ white_XYZ(adaptation.illuminant.name))
+        table[adaptation.color_space_name] = (*of("sharp")[:6],
+                                              *_xy(sharp_inverse @ gains))
+    return table
+
+
+@pytest.mark.parametrize("config", ["built", "file"])
+def test_chromaticities_are_measured_from_the_config(config) -> None:
+    from sharprgb.ocio.convert import chromaticities_for, load_config
+
+    config = default_config() if config == "built" else load_config(REPO / "ocio/config.ocio")
+    expected = _expected_chromaticities()
+    assert len(expected) > 40
+    for name, values in expected.items():
+        got = chromaticities_for(config, name)
+        assert got is not None, name
+        np.testing.assert_allclose(got, values, atol=1e-6, rtol=0, err_msg=name)
+    # A per-channel curve cancels: log and encoded spaces carry their linear twin's values.
+    for curve, linear in (("ACEScct", "ACEScg"), ("Sharp Log", "Linear Sharp RGB"),
+                          ("sRGB Encoded Rec.709 (sRGB)", "Linear Rec.709 (sRGB)")):
+        np.testing.assert_allclose(chromaticities_for(config, curve),
+                                   chromaticities_for(config, linear), atol=1e-6)
+    assert chromaticities_for(config, "Raw") is None
+    assert chromaticities_for(config, "sRGB - Display / Raw") is None
+
+
+def test_chromaticities_of_other_configs() -> None:
+    import PyOpenColorIO as ocio
+
+    from sharprgb.ocio.convert import chromaticities_for
+
+    builtin = ocio.Config.CreateFromFile("ocio://cg-config-latest")
+    srgb = colour.models.RGB_COLOURSPACE_sRGB
+    np.testing.assert_allclose(chromaticities_for(builtin, "Linear Rec.709 (sRGB)"),
+                               (*srgb.primaries.ravel(), *srgb.whitepoint), atol=1e-6)
+    # A tone-mapping default view transform links scene and display: nothing to measure.
+    toned = ocio.Config.CreateFromFile(str(REPO / "ocio/config.ocio"))
+    toned.setDefaultViewTransformName("ACES 1.0 - SDR Video")
+    assert chromaticities_for(toned, "Linear Sharp RGB") is None
+    assert chromaticities_for(toned, "sRGB - Display") is not None  # display to display
+    # A tone map mixes channels: the primaries depend on the level, so none are claimed.
+    mixed = ocio.Config.CreateFromFile(str(REPO / "ocio/config.ocio"))
+    space = ocio.ColorSpace(ocio.REFERENCE_SPACE_SCENE, "Tone-mapped XYZ")
+    space.setTransform(ocio.BuiltinTransform("ACES-OUTPUT - ACES2065-1_to_CIE-XYZ-D65 - "
+                                             "SDR-VIDEO_1.0"), ocio.COLORSPACE_DIR_FROM_REFERENCE)
+    mixed.addColorSpace(space)
+    assert chromaticities_for(mixed, "Tone-mapped XYZ") is None
+    # No cie_xyz_d65_interchange role: no XYZ to measure against.
+    bare = ocio.Config.CreateFromFile(str(REPO / "ocio/config.ocio"))
+    bare.setRole(ocio.ROLE_INTERCHANGE_DISPLAY, "")
+    assert chromaticities_for(bare, "Linear Sharp RGB") is None
+
+
+def test_help_lists_every_command_and_convert_skips_colour(tmp_path: Path, image) -> None:
+    import subprocess
+    import sys
+
+    from sharprgb.cli import COMMANDS
+
+    top = subprocess.run([sys.executable, "-m", "sharprgb", "--help"], capture_output=True,
+                         text=True, check=True).stdout
+    listed = top.split("positional arguments:")[1]
+    assert all(f"\n    {name}" in listed for name in COMMANDS)
+    assert "--to SPACE" in subprocess.run(
+        [sys.executable, "-m", "sharprgb", "convert", "--help"], capture_output=True, text=True,
+        check=True).stdout
+    # Converting imports neither colour-science nor matplotlib (start-up time).
+    source, _ = image
+    code = (
+        "import sys\nfrom sharprgb.cli import main\n"
+        f"status = main(['convert', {str(source)!r}, {str(tmp_path / 'o.exr')!r}, '--from',"
+        f" 'ACEScg', '--to', 'Linear Sharp RGB', '--config', {str(REPO / 'ocio/config.ocio')!r}])"
+        "\nprint(status, sorted(m for m in sys.modules if m.split('.')[0] in"
+        " ('colour', 'matplotlib', 'scipy') or m in ('sharprgb.spaces', 'sharprgb.colorimetry',"
+        " 'sharprgb.illuminants')))"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            check=True)
+    assert result.stdout.strip().endswith("0 []"), result.stdout
+    _, out = read(tmp_path / "o.exr")
+    assert out.shape == (48, 40, 5)

@@ -58,7 +58,7 @@ def test_config_named_by_environment(tmp_path, monkeypatch):
     assert find_ocio_config() == str(path)
     assert load_ocio_config().getName() == "sharprgb"
     monkeypatch.setenv(ENV_VAR, str(tmp_path / "missing.ocio"))
-    with pytest.raises(SharpRGBError, match="no such OCIO config"):
+    with pytest.raises(SharpRGBError, match="OCIO config not found"):
         load_ocio_config()
 
 

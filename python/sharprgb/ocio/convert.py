@@ -74,10 +74,10 @@ class Conversion:
 
 @lru_cache(maxsize=1)
 def default_config() -> ocio.Config:
-    """The sharprgb config, built in memory (the same as ``ocio/config.ocio``)."""
-    from sharprgb.ocio.config import build_config
+    """The sharprgb config (``ocio/config.ocio``; see :mod:`sharprgb.ocio.locate`)."""
+    from sharprgb.ocio.locate import load_config
 
-    return build_config()
+    return load_config()
 
 
 def load_config(path: str | Path | None = None) -> ocio.Config:
@@ -183,52 +183,113 @@ def build_processor(
     return config.getProcessor(source, target), target
 
 
-@lru_cache(maxsize=8)
-def _chromaticity_table() -> dict[str, tuple[float, ...]]:
-    """Chromaticities (rx ry gx gy bx by wx wy) of every color space the sharprgb config has."""
-    from sharprgb.ocio import definitions as d
-    from sharprgb.ocio.adaptation import standard_adaptations
-    from sharprgb.ocio.config import output_color_space_name
-    from sharprgb.spaces import COLOR_SPACES
+#: Encoded values whose differences give the primaries: (a, b) pairs, probed at two levels.
+PRIMARY_PROBES = ((1.0, 0.0), (0.5, 0.25))
+#: How far the two probes' primaries may differ for the space to count as matrix + curves.
+PROBE_TOLERANCE = 1e-5
 
-    xyz_primaries = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
 
-    def of(key: str, white_xy: np.ndarray | None = None) -> tuple[float, ...]:
-        space = COLOR_SPACES[key]
-        primaries = xyz_primaries if space.primaries is None else space.primaries
-        white = space.white_xy if white_xy is None else white_xy
-        return tuple(float(v) for v in (*np.ravel(primaries), *white))
+def _xy(XYZ: np.ndarray) -> np.ndarray:
+    return XYZ[..., :2] / XYZ.sum(axis=-1, keepdims=True)
 
-    table = {d.DISPLAY_REFERENCE.name: of("xyz")}
-    for definition in d.SCENE_SPACES:
-        if definition.space is not None:
-            table[definition.ocio_name] = of(definition.space)
-    for display in d.DISPLAYS:
-        table[display.name] = of(display.space)
-        for view in display.views:
-            table[output_color_space_name(display.name, view)] = of(display.space)
-    for adaptation in standard_adaptations():
-        white = adaptation.white_XYZ
-        table[adaptation.color_space_name] = of("sharp", white[:2] / white.sum())
-    return table
+
+def _is_linear_transform(config: ocio.Config, transform: ocio.Transform | None) -> bool:
+    if transform is None:
+        return True
+    try:
+        return _is_linear(config.getProcessor(transform))
+    except ocio.Exception:
+        return False
+
+
+def _colorimetric_link(config: ocio.Config) -> bool:
+    """Whether the config's default scene <-> display view transform is a matrix (no tone map)."""
+    view_transform = config.getDefaultSceneToDisplayViewTransform()
+    if view_transform is None:
+        return False
+    return all(
+        _is_linear_transform(config, view_transform.getTransform(direction))
+        for direction in (ocio.VIEWTRANSFORM_DIR_TO_REFERENCE,
+                          ocio.VIEWTRANSFORM_DIR_FROM_REFERENCE)
+    )
+
+
+def _display_view_space(config: ocio.Config, target: str) -> str | None:
+    """The color space ``display / view``, or an output space ``display (view)``, encodes."""
+    displays = list(config.getDisplays())
+    for separator, suffix in ((" / ", ""), (" (", ")")):
+        if not target.endswith(suffix):
+            continue
+        pieces = target[: len(target) - len(suffix)].split(separator)
+        for i in range(1, len(pieces)):  # a view's name may hold the separator too
+            display, view = separator.join(pieces[:i]), separator.join(pieces[i:])
+            if display in displays and view in config.getViews(display):
+                name = config.getDisplayViewColorSpaceName(display, view)
+                return display if name == "<USE_DISPLAY_NAME>" else name
+    return None
+
+
+#: ACES files carry the unadapted AP0 / AP1 primaries and the ACES white (SMPTE ST 2065-1,
+#: ST 2065-4 for the container; AMPAS S-2014-004 for AP1), whatever adaptation the config uses
+#: to reach XYZ-D65; readers of ACES EXRs expect exactly these.
+ACES_CHROMATICITIES: dict[str, tuple[float, ...]] = {
+    "ACES2065-1": (0.7347, 0.2653, 0.0, 1.0, 0.0001, -0.077, 0.32168, 0.33767),
+    "ACEScg": (0.713, 0.293, 0.165, 0.83, 0.128, 0.044, 0.32168, 0.33767),
+    "ACEScct": (0.713, 0.293, 0.165, 0.83, 0.128, 0.044, 0.32168, 0.33767),
+}
 
 
 def chromaticities_for(config: ocio.Config, target: str) -> tuple[float, ...] | None:
-    """EXR chromaticities of ``target`` (a color space, or ``display / view``), if known.
+    """EXR chromaticities (rx ry gx gy bx by wx wy) of ``target``, measured through ``config``.
 
-    A display/view output carries its display's primaries; data (Raw) and color spaces
-    sharprgb does not know get ``None``.
+    ``target`` is a color space or ``display / view``.  The chromaticities are read from the
+    config itself (no colorimetry tables): a processor from the space to the config's
+    ``cie_xyz_d65_interchange`` role gives, for each channel, the primary as
+    XYZ(a, b, b) - XYZ(b, b, b) (so a per-channel curve cancels) and the white as XYZ(1, 1, 1).
+    They describe RGB -> CIE XYZ-D65 of the pixel data *as the config interprets it*: a space
+    whose to-reference includes a chromatic adaptation (ACES2065-1 and ACEScg through
+    Bradford, the "... scene white, adapted to D65" input spaces through von Kries) reports the
+    adapted primaries and the white its (1, 1, 1) maps to, so a reader that applies the
+    chromaticities without adaptation sees what OCIO shows.  The exception is the ACES spaces,
+    whose files carry their standard :data:`ACES_CHROMATICITIES`.
+
+    A display/view output, and an output color space named ``display (view)``, carries its
+    display color space's chromaticities.  ``None`` for data (Raw), for a config without the
+    ``cie_xyz_d65_interchange`` role, when the way to the role passes a tone-mapping view
+    transform, and for a space that is not a matrix with per-channel curves (the primaries
+    would depend on the level probed).
 
     Examples
     --------
     >>> chromaticities_for(default_config(), "sRGB - Display / Un-tone-mapped")[:2]
     (0.64, 0.33)
     """
-    name = target.split(" / ")[0] if config.getColorSpace(target) is None else target
-    space = config.getColorSpace(name)
-    if space is None or space.isData():
+    space = config.getColorSpace(_display_view_space(config, target) or target)
+    reference = config.getColorSpace(ocio.ROLE_INTERCHANGE_DISPLAY)
+    if space is None or space.isData() or reference is None:
         return None
-    return _chromaticity_table().get(space.getName())
+    if space.getName() in ACES_CHROMATICITIES:
+        return ACES_CHROMATICITIES[space.getName()]
+    if (space.getReferenceSpaceType() != reference.getReferenceSpaceType()
+            and not _colorimetric_link(config)):
+        return None
+    try:
+        processor = config.getProcessor(space.getName(), reference.getName())
+    except ocio.Exception:
+        return None
+    cpu = processor.getOptimizedCPUProcessor(ocio.OPTIMIZATION_LOSSLESS)
+    probes = []
+    for a, b in PRIMARY_PROBES:
+        rgb = np.full((4, 3), b, np.float32)
+        rgb[np.arange(3), np.arange(3)] = a
+        cpu.applyRGB(rgb)
+        probes.append(_xy(rgb[:3].astype(np.float64) - rgb[3].astype(np.float64)))
+    white = np.ones((1, 3), np.float32)
+    cpu.applyRGB(white)
+    values = np.concatenate([probes[0].ravel(), _xy(white.astype(np.float64)).ravel()])
+    if not np.all(np.isfinite(values)) or np.abs(probes[0] - probes[1]).max() > PROBE_TOLERANCE:
+        return None
+    return tuple(round(float(v), 7) for v in values)  # float32 noise off; EXR holds float32
 
 
 def _rgb_indices(spec: oiio.ImageSpec) -> list[int] | None:

@@ -6,21 +6,18 @@ rendering space through the ``sRGB - Display`` display's colorimetric ``Un-tone-
 Nothing is clipped here; :func:`clip_flags` says which swatches an 8-bit or 0-1 format must
 clip.
 
-The config is found, in order: the ``SHARPRGB_OCIO`` environment variable (a path, or an
+The config is found by :mod:`sharprgb.ocio.locate`: ``$SHARPRGB_OCIO`` (a path, or an
 ``ocio://`` built-in name); the repository's ``ocio/config.ocio`` (what ``sharprgb ocio build``
 writes); else the same config built in memory by :func:`sharprgb.ocio.config.build_config`.
 """
 
 from __future__ import annotations
 
-import os
-from functools import lru_cache
-from pathlib import Path
-
 import numpy as np
 import PyOpenColorIO as ocio
 
 from sharprgb.errors import SharpRGBError
+from sharprgb.ocio.locate import ENV_VAR, config_location, load_config
 
 __all__ = [
     "DISPLAY",
@@ -36,50 +33,18 @@ __all__ = [
 DISPLAY = "sRGB - Display"
 #: Its colorimetric view: scene white 1.0 is display white, no tone mapping.
 VIEW = "Un-tone-mapped"
-#: Environment variable naming the config to use instead of the project's.
-ENV_VAR = "SHARPRGB_OCIO"
-
-#: How :func:`find_ocio_config` names the in-memory config.
-GENERATED = "sharprgb.ocio.config.build_config()"
 #: Largest overshoot of [0, 1] that is float noise rather than out of gamut.
 GAMUT_TOLERANCE = 1e-5
 
 
-def _repository_config() -> Path:
-    return Path(__file__).resolve().parents[3] / "ocio" / "config.ocio"
-
-
 def find_ocio_config() -> str:
-    """Say which config :func:`load_ocio_config` uses: a path, an ``ocio://`` name, or
-    ``sharprgb.ocio.config.build_config()``."""
-    explicit = os.environ.get(ENV_VAR)
-    if explicit:
-        return explicit
-    path = _repository_config()
-    if path.is_file():
-        return str(path)
-    return GENERATED
-
-
-@lru_cache(maxsize=4)
-def _load(where: str) -> ocio.Config:
-    if where == GENERATED:
-        from sharprgb.ocio.config import build_config
-
-        return build_config()
-    try:
-        if where.startswith("ocio://"):
-            return ocio.Config.CreateFromBuiltinConfig(where)
-        if not Path(where).is_file():
-            raise SharpRGBError(f"{ENV_VAR}={where}: no such OCIO config file")
-        return ocio.Config.CreateFromFile(where)
-    except ocio.Exception as error:
-        raise SharpRGBError(f"cannot load OCIO config {where}: {error}") from None
+    """Say which config :func:`load_ocio_config` uses (see :mod:`sharprgb.ocio.locate`)."""
+    return config_location()
 
 
 def load_ocio_config() -> ocio.Config:
-    """The project's OCIO config (see the module docstring for where it is looked for)."""
-    return _load(find_ocio_config())
+    """The project's OCIO config (see :mod:`sharprgb.ocio.locate` for where it is looked for)."""
+    return load_config()
 
 
 class DisplayEncoder:

@@ -53,29 +53,17 @@ def _label(space: str) -> str:
     return _SPACE_LABELS.get(space, space)
 
 
-def find_ocio_config(explicit: str | os.PathLike | None = None) -> Path:
-    """The OCIO config previews go through: ``explicit``, else ``$OCIO``, else the project's.
+def find_ocio_config(explicit: str | os.PathLike | None = None):
+    """The OCIO config previews go through: ``explicit`` (``--ocio``), else the project's.
 
-    The project's is ``ocio/config.ocio`` in the source tree (made by ``sharprgb ocio``), or
-    in the current folder.
+    See :mod:`sharprgb.ocio.locate`: ``$SHARPRGB_OCIO``, then ``ocio/config.ocio`` of the
+    source tree, else the same config built in memory.  Returns a loaded config.
     """
-    candidates = []
-    if explicit:
-        path = Path(explicit)
-        if not path.is_file():
-            raise SharpRGBError(f"OCIO config not found: {path}")
-        return path
-    if os.environ.get("OCIO"):
-        candidates.append(Path(os.environ["OCIO"]))
-    candidates.append(Path(__file__).resolve().parents[3] / "ocio" / "config.ocio")
-    candidates.append(Path.cwd() / "ocio" / "config.ocio")
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    raise SharpRGBError(
-        "no OCIO config for the previews: run `sharprgb ocio` first (it writes "
-        "ocio/config.ocio), set $OCIO, or pass --ocio PATH"
-    )
+    from sharprgb.ocio.locate import load_config
+
+    if explicit and not Path(explicit).is_file():
+        raise SharpRGBError(f"OCIO config not found: {explicit}")
+    return load_config(explicit)
 
 
 class DisplayPipeline:
