@@ -13,9 +13,7 @@ Usage: ``python benchmarks/palettes.py [--format csv --format mtlx ...] [--repea
 from __future__ import annotations
 
 import argparse
-import statistics
 import tempfile
-import time
 from pathlib import Path
 
 from sharprgb.datasets import load_materials
@@ -25,17 +23,10 @@ from sharprgb.palette.display import DisplayEncoder
 from sharprgb.palette.formats import FORMATS, WriteOptions, resolve_formats, write_palette
 from sharprgb.palette.materials import gather_materials
 from sharprgb.prefilter import Prefilter
+from timing import median_time
 
 SPACES = ("sharp", "srgb", "acescg")
 
-
-def _median_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
@@ -63,8 +54,8 @@ def main() -> None:
 
     bare()  # warm-up: builds and caches every weight matrix once
     palettes = compute()
-    baseline = _median_time(bare, args.repeat)
-    computing = _median_time(compute, args.repeat)
+    baseline = median_time(bare, args.repeat)
+    computing = median_time(compute, args.repeat)
 
     print(
         f"{len(illuminants)} illuminants x ColorChecker ({len(checker)} patches) x "
@@ -85,7 +76,7 @@ def main() -> None:
                     path = Path(folder) / f"{light}_{space}{spec.ending}".replace(" ", "-")
                     write_palette(palette, fmt, path, options)
 
-            seconds = _median_time(write, 1)
+            seconds = median_time(write, 1)
             print(
                 f"{'  write ' + fmt + f' ({count} files)':<40} {seconds:8.3f} s "
                 f"{seconds / baseline:6.2f}x   {1000 * seconds / count:6.2f} ms/file"
@@ -102,7 +93,7 @@ def main() -> None:
                 show_progress=False,
             )
 
-        seconds = _median_time(batch, args.repeat)
+        seconds = median_time(batch, args.repeat)
         label = f"run_batch total ({','.join(formats)})"
         print(f"{label:<40} {seconds:8.3f} s {seconds / baseline:6.2f}x")
 

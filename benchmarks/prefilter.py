@@ -16,17 +16,10 @@ import numpy as np
 
 from sharprgb.colorimetry import display_white_XYZ
 from sharprgb.prefilter import Prefilter
+from timing import best_time
 
 warnings.filterwarnings("ignore")
 
-
-def best_of(function, repeats: int = 3) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
@@ -44,8 +37,8 @@ def main() -> None:
     build = time.perf_counter() - start
     matrix = np.array(prefilter.matrix)
 
-    bare = best_of(lambda: spectra @ matrix)
-    ours = best_of(lambda: prefilter.apply(spectra))
+    bare = best_time(lambda: spectra @ matrix)
+    ours = best_time(lambda: prefilter.apply(spectra))
 
     subset = spectra[: args.colour_spectra]
     msds = colour.MultiSpectralDistributions(dict(zip(wavelengths, subset.T, strict=False)))
@@ -59,7 +52,7 @@ def main() -> None:
             XYZ, prefilter.xyz(np.ones(81)), display_white_XYZ("D65"), transform="Sharp"
         )
 
-    colour_time = best_of(colour_run, repeats=1) * args.spectra / args.colour_spectra
+    colour_time = best_time(colour_run, 1) * args.spectra / args.colour_spectra
     check = np.abs(
         colour_run() @ np.array(prefilter.space.matrix_from_XYZ_D65).T - prefilter.apply(subset)
     ).max()

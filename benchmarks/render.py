@@ -23,17 +23,10 @@ from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_conf
 from sharprgb.render.scene import load_scene
 from sharprgb.render.shading import render_rgb, render_spectral, rgb_tables, spectral_tables
 from sharprgb.render.validate import run_validation
+from timing import median_time
 
 TARGET_512_S = 60.0
 
-
-def median_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def main() -> None:
