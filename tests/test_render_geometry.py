@@ -21,13 +21,6 @@ SIZE = 48
 
 
 @pytest.fixture(scope="module")
-def coarse_scene(tmp_path_factory):
-    path = tmp_path_factory.mktemp("scene") / "coarse.toml"
-    path.write_text(WARD.read_text().replace("subdivisions = 5", "subdivisions = 3"))
-    return load_scene(path)
-
-
-@pytest.fixture(scope="module")
 def view(coarse_scene):
     return compute_view(coarse_scene, SIZE)
 

@@ -11,7 +11,6 @@ import pytest
 from sharprgb.metals import fresnel_conductor, get_metal
 from sharprgb.prefilter import Prefilter, light_colors
 from sharprgb.render.geometry import compute_view
-from sharprgb.render.scene import load_scene
 from sharprgb.render.shading import (
     dielectric_index,
     render_rgb,
@@ -29,10 +28,8 @@ OHTA = colour.SDS_COLOURCHECKERS["ColorChecker N Ohta"]
 
 
 @pytest.fixture(scope="module")
-def scene(tmp_path_factory):
-    path = tmp_path_factory.mktemp("scene") / "coarse.toml"
-    path.write_text(WARD.read_text().replace("subdivisions = 5", "subdivisions = 3"))
-    return load_scene(path)
+def scene(coarse_scene):
+    return coarse_scene
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,6 @@ import pytest
 
 from sharprgb.colorimetry import white_XYZ
 from sharprgb.errors import SharpRGBError
-from sharprgb.render.scene import load_scene
 from sharprgb.render.validate import (
     DEFAULT_SPACES,
     EXACTNESS_THRESHOLD,
@@ -25,10 +24,8 @@ ROW_KEYS = ["lighting", "method", "dominant", "space", "de94_p50", "de94_p98", "
 
 
 @pytest.fixture(scope="module")
-def scene(tmp_path_factory):
-    path = tmp_path_factory.mktemp("scene") / "coarse.toml"
-    path.write_text(WARD.read_text().replace("subdivisions = 5", "subdivisions = 3"))
-    return load_scene(path)
+def scene(coarse_scene):
+    return coarse_scene
 
 
 @pytest.fixture(scope="module")
