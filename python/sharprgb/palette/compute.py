@@ -124,6 +124,21 @@ class Palette:
             secondary=self.extra.get("secondary", ()),
         )
 
+    def description(self, index: int, gamut: str | None = None) -> str:
+        """One line on material ``index``: kind, method, input, naive ΔE, gamut flag.
+
+        ``gamut`` overrides this palette's flag (a writer that converted the colors to another
+        space reports the flag of what it wrote).
+        """
+        material = self.materials.materials[index]
+        text = f"{material.name} ({material.kind}, {material.method}, from {material.input})"
+        if np.isfinite(self.delta_e[index]):
+            text += f"; naive ΔE2000 {self.delta_e[index]:.2f}"
+        gamut = self.gamut[index] if gamut is None else gamut
+        if gamut:
+            text += f"; out of gamut: {gamut}"
+        return text
+
     def statistics(self, top: int = 3) -> dict:
         """Median and worst ΔE2000 (naive vs prefiltered) and the materials that move most."""
         finite = np.isfinite(self.delta_e)

@@ -155,12 +155,7 @@ def build_document(
                     node, "specular_color", "color3", _color(written.edge_color[i]), colorspace
                 )
         material_node = doc.addMaterialNode(f"M_{ids[i]}", node)
-        description = f"{material.name} ({material.kind}, {material.method}, from {material.input})"
-        if np.isfinite(palette.delta_e[i]):
-            description += f"; naive ΔE2000 {palette.delta_e[i]:.2f}"
-        if written.gamut[i]:
-            description += f"; out of gamut: {written.gamut[i]}"
-        material_node.setDocString(description)
+        material_node.setDocString(palette.description(i, written.gamut[i]))
     for light, light_id in zip(
         palette.lights, identifiers(l.name for l in palette.lights), strict=True
     ):

@@ -6,7 +6,7 @@ import re
 import unicodedata
 from collections.abc import Iterable
 
-__all__ = ["slug", "identifiers"]
+__all__ = ["slug", "identifiers", "unique"]
 
 
 def slug(text: str) -> str:
@@ -22,6 +22,26 @@ def slug(text: str) -> str:
     return cleaned or "unnamed"
 
 
+def unique(bases: Iterable[str], separator: str = "_") -> list[str]:
+    """``bases`` made distinct by appending ``<separator>2``, ``<separator>3`` ... to repeats.
+
+    Examples
+    --------
+    >>> unique(["a", "b", "a", "a"], "-")
+    ['a', 'b', 'a-2', 'a-3']
+    """
+    out: list[str] = []
+    seen: set[str] = set()
+    for base in bases:
+        candidate, count = base, 1
+        while candidate in seen:
+            count += 1
+            candidate = f"{base}{separator}{count}"
+        seen.add(candidate)
+        out.append(candidate)
+    return out
+
+
 def identifiers(names: Iterable[str], prefix: str = "") -> list[str]:
     """Unique identifiers (``[A-Za-z_][A-Za-z0-9_]*``) for ``names``, in order.
 
@@ -33,17 +53,11 @@ def identifiers(names: Iterable[str], prefix: str = "") -> list[str]:
     >>> identifiers(["dark skin", "dark-skin", "1 red"])
     ['dark_skin', 'dark_skin_2', '_1_red']
     """
-    out: list[str] = []
-    seen: set[str] = set()
+    bases = []
     for name in names:
         ascii_text = unicodedata.normalize("NFKD", str(name)).encode("ascii", "ignore").decode()
         base = prefix + re.sub(r"[^A-Za-z0-9_]+", "_", ascii_text).strip("_")
         if not base or not (base[0].isalpha() or base[0] == "_"):
             base = "_" + base
-        candidate, count = base, 1
-        while candidate in seen:
-            count += 1
-            candidate = f"{base}_{count}"
-        seen.add(candidate)
-        out.append(candidate)
-    return out
+        bases.append(base)
+    return unique(bases, "_")

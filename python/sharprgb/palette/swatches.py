@@ -32,7 +32,7 @@ import numpy as np
 from sharprgb.io_utils import atomic_write
 from sharprgb.palette.compute import Palette
 from sharprgb.palette.display import DisplayEncoder, clip_flags
-from sharprgb.palette.names import identifiers
+from sharprgb.palette.names import identifiers, unique
 
 __all__ = [
     "OUT_OF_GAMUT",
@@ -223,18 +223,11 @@ def css_names(names: tuple[str, ...] | list[str]) -> list[str]:
     >>> css_names(["dark skin", "white 9.5 (.05 D)", "Dark Skin"])
     ['--dark-skin', '--white-9-5-05-d', '--dark-skin-2']
     """
-    out, seen = [], set()
+    bases = []
     for name in names:
         base = re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-") or "swatch"
-        if base[0].isdigit():
-            base = "c-" + base
-        candidate, count = base, 1
-        while candidate in seen:
-            count += 1
-            candidate = f"{base}-{count}"
-        seen.add(candidate)
-        out.append("--" + candidate)
-    return out
+        bases.append("c-" + base if base[0].isdigit() else base)
+    return ["--" + name for name in unique(bases, "-")]
 
 
 def write_css(swatches: SwatchSet, path: str | Path) -> Path:

@@ -94,12 +94,7 @@ def build_stage(palette: Palette, stage: Usd.Stage) -> Usd.Stage:
         usd_material = UsdShade.Material.Define(stage, path)
         prim = usd_material.GetPrim()
         prim.SetDisplayName(material.name)
-        description = f"{material.name} ({material.kind}, {material.method}, from {material.input})"
-        if np.isfinite(palette.delta_e[i]):
-            description += f"; naive ΔE2000 {palette.delta_e[i]:.2f}"
-        if written.gamut[i]:
-            description += f"; out of gamut: {written.gamut[i]}"
-        prim.SetDocumentation(description)
+        prim.SetDocumentation(palette.description(i, written.gamut[i]))
         prim.SetCustomDataByKey("sharprgb:name", material.name)
         shader = UsdShade.Shader.Define(stage, path.AppendChild("PreviewSurface"))
         shader.CreateIdAttr("UsdPreviewSurface")

@@ -110,16 +110,22 @@ def _by_column(path, names, header_line, header, wl_col, table, number) -> Parse
     lines = [lineno for lineno, _ in table]
     wavelengths, values = [], []
     for lineno, cells in table:
-        cells = _fit(cells, len(header))
-        if len(cells) != len(header):
-            column = header[len(cells)] if len(cells) < len(header) else header[-1]
-            raise InputError(path, f"row has {len(cells)} cells, the header has {len(header)}",
-                             line=lineno, field=column or f"column {len(cells) + 1}")
+        cells = _row_cells(path, cells, header, lineno)
         wavelengths.append(number(cells[wl_col], lineno, header[wl_col]))
         values.append([number(cells[k], lineno, names[i]) for i, k in enumerate(columns)])
     return Parsed(path, "", names, [header_line] * len(names), np.array(wavelengths),
                   [header[wl_col]] * len(lines), lines, np.array(values).T,
                   lambda i, j: (lines[j], names[i]))
+
+
+def _row_cells(path, cells: list[str], header: list[str], lineno: int) -> list[str]:
+    """``cells`` fitted to the header; a row of another length is an :class:`InputError`."""
+    cells = _fit(cells, len(header))
+    if len(cells) != len(header):
+        column = header[len(cells)] if len(cells) < len(header) else header[-1]
+        raise InputError(path, f"row has {len(cells)} cells, the header has {len(header)}",
+                         line=lineno, field=column or f"column {len(cells) + 1}")
+    return cells
 
 
 def _by_row(path, header_line, header, spectral, table, number) -> Parsed:
@@ -131,11 +137,7 @@ def _by_row(path, header_line, header, spectral, table, number) -> Parsed:
                     others[0] if others else None)
     names, lines, values = [], [], []
     for lineno, cells in table:
-        cells = _fit(cells, len(header))
-        if len(cells) != len(header):
-            column = header[len(cells)] if len(cells) < len(header) else header[-1]
-            raise InputError(path, f"row has {len(cells)} cells, the header has {len(header)}",
-                             line=lineno, field=column or f"column {len(cells) + 1}")
+        cells = _row_cells(path, cells, header, lineno)
         names.append((cells[name_col] if name_col is not None else "") or f"line {lineno}")
         lines.append(lineno)
         values.append([number(cells[k], lineno, header[k]) for k in spectral])
