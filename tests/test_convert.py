@@ -7,12 +7,18 @@ from pathlib import Path
 import colour
 import numpy as np
 import OpenImageIO as oiio
+import PyOpenColorIO as ocio
 import pytest
 
 from sharprgb.cli import main
 from sharprgb.colorimetry import white_XYZ
 from sharprgb.errors import InputError, SharpRGBError, UnknownNameError
-from sharprgb.ocio.convert import apply_processor, convert_image, default_config
+from sharprgb.ocio.convert import (
+    apply_processor,
+    convert_image,
+    cpu_processor,
+    default_config,
+)
 
 XYZ_D65 = colour.xy_to_XYZ(colour.CCS_ILLUMINANTS["CIE 1931 2 Degree Standard Observer"]["D65"])
 SHARP = np.diag(1 / (colour.adaptation.CAT_SHARP @ XYZ_D65)) @ colour.adaptation.CAT_SHARP
@@ -131,6 +137,57 @@ def test_threads_do_not_change_results() -> None:
     np.testing.assert_array_equal(one, many)
     with pytest.raises(ValueError):
         apply_processor(cpu, pixels.astype(np.float64))
+    with pytest.raises(ValueError, match="float16"):
+        apply_processor(cpu, pixels.astype(np.float16))  # a float32 processor
+
+
+def write_half(path: Path, pixels: np.ndarray, names: tuple[str, ...], alpha: int) -> Path:
+    height, width, channels = pixels.shape
+    spec = oiio.ImageSpec(width, height, channels, "half")
+    spec.channelnames, spec.alpha_channel = names, alpha
+    spec.attribute("compression", "zip")
+    out = oiio.ImageOutput.create(str(path))
+    assert out.open(str(path), spec) and out.write_image(pixels.astype(np.float16))
+    out.close()
+    return path
+
+
+@pytest.mark.parametrize("names, alpha", [(("R", "G", "B", "A"), 3), (("R", "G", "B"), -1),
+                                          (("A", "B", "G", "R", "Z"), 0)])
+@pytest.mark.parametrize("conversion", [
+    {"source": "ACEScg", "target": "sRGB Encoded Rec.709 (sRGB)"},
+    {"source": "Linear Sharp RGB", "display": "sRGB - Display",
+     "view": "ACES 1.0 - SDR Video", "looks": ("A to D65",)},
+])
+def test_half_images_equal_float_processing_rounded_to_half(
+    tmp_path: Path, names, alpha, conversion
+) -> None:
+    """Half files go through OCIO in half; the result must be float32 processing, rounded."""
+    rng = np.random.default_rng(5)
+    pixels = rng.uniform(-0.05, 6.0, (37, 29, len(names))).astype(np.float16)
+    pixels[..., alpha] = rng.uniform(0, 1, (37, 29)) if alpha >= 0 else pixels[..., alpha]
+    source = write_half(tmp_path / "half.exr", pixels, names, alpha)
+    stored, pixels = read(source)  # OpenEXR may store the channels in its own order
+    names = stored.channelnames
+    convert_image(source, tmp_path / "out.exr", **conversion)
+    spec, out = read(tmp_path / "out.exr")
+    assert spec.format == oiio.TypeHalf and spec.channelnames == names
+    # Independent route: the same processor on float32 pixels, then rounded to half.
+    config = default_config()
+    if "display" in conversion:
+        processor = config.getProcessor(ocio.GroupTransform([
+            ocio.LookTransform(conversion["source"], conversion["source"], "A to D65"),
+            ocio.DisplayViewTransform(conversion["source"], conversion["display"],
+                                      conversion["view"]),
+        ]))
+    else:
+        processor = config.getProcessor(conversion["source"], conversion["target"])
+    rgb = [names.index(c) for c in "RGB"]
+    expected = np.ascontiguousarray(pixels[..., rgb].astype(np.float32))
+    apply_processor(cpu_processor(processor), expected)
+    np.testing.assert_array_equal(out[..., rgb], expected.astype(np.float16).astype(np.float32))
+    others = [i for i in range(len(names)) if i not in rgb]
+    np.testing.assert_array_equal(out[..., others], pixels[..., others])
 
 
 @pytest.mark.parametrize("kwargs, kind, closest", [

@@ -29,12 +29,11 @@ __all__ = [
     "resolve_color_space",
     "build_processor",
     "chromaticities_for",
+    "cpu_processor",
     "apply_processor",
     "convert_image",
 ]
 
-#: Rows per work item when splitting an image over threads.
-CHUNK_ROWS = 64
 
 
 @dataclass(frozen=True)
@@ -304,13 +303,36 @@ def _is_linear(processor: ocio.Processor) -> bool:
     return all(isinstance(t, ocio.MatrixTransform) for t in optimized.createGroupTransform())
 
 
+#: numpy element types OCIO's CPU processor takes directly, with their OCIO bit depth.
+BIT_DEPTHS = {np.dtype(np.float32): ocio.BIT_DEPTH_F32, np.dtype(np.float16): ocio.BIT_DEPTH_F16}
+
+
+def cpu_processor(processor: ocio.Processor, dtype: np.dtype = np.float32) -> ocio.CPUProcessor:
+    """The optimized CPU processor that reads and writes ``dtype`` (float32 or float16) pixels.
+
+    OCIO computes in float32 either way; a float16 processor only converts on the way in and
+    out (exactly as reading half pixels into float32 and rounding back would), so a half
+    image needs no float32 copy.
+
+    Examples
+    --------
+    >>> processor = default_config().getProcessor("ACEScg", "Linear Sharp RGB")
+    >>> cpu_processor(processor, np.float16).getInputBitDepth() == ocio.BIT_DEPTH_F16
+    True
+    """
+    depth = BIT_DEPTHS[np.dtype(dtype)]
+    return processor.getOptimizedCPUProcessor(depth, depth, ocio.OPTIMIZATION_DEFAULT)
+
+
 def apply_processor(
     cpu: ocio.CPUProcessor, pixels: np.ndarray, threads: int | None = None
 ) -> np.ndarray:
-    """Run ``cpu`` in place over a C-contiguous float32 (..., 3) or (..., 4) array.
+    """Run ``cpu`` in place over a C-contiguous (..., 3) or (..., 4) array.
 
-    The rows are split into chunks run on ``threads`` threads (default: all cores); OCIO
-    releases the GIL while it works.  A fourth channel goes through ``applyRGBA``.
+    The array's element type must be the processor's bit depth (float32, or float16 for a
+    processor from :func:`cpu_processor` with ``np.float16``).  The pixels are split into
+    chunks run on ``threads`` threads (default: all cores); OCIO releases the GIL while it
+    works.  A fourth channel is alpha: OCIO passes it through unchanged.
 
     Examples
     --------
@@ -320,10 +342,22 @@ def apply_processor(
     array([ 1.,  1.,  1.], dtype=float32)
     """
     width = pixels.shape[-1]
-    if pixels.dtype != np.float32 or not pixels.flags["C_CONTIGUOUS"] or width not in (3, 4):
-        raise ValueError("apply_processor needs a C-contiguous float32 (..., 3 or 4) array")
+    depth = BIT_DEPTHS.get(pixels.dtype)
+    if depth is None or not pixels.flags["C_CONTIGUOUS"] or width not in (3, 4):
+        raise ValueError(
+            "apply_processor needs a C-contiguous float32 or float16 (..., 3 or 4) array"
+        )
+    if depth != cpu.getInputBitDepth() or depth != cpu.getOutputBitDepth():
+        raise ValueError(f"the processor does not take {pixels.dtype} pixels")
     flat = pixels.reshape(-1, width)
-    apply = cpu.applyRGB if width == 3 else cpu.applyRGBA
+    item = pixels.itemsize
+
+    def apply(chunk: np.ndarray) -> None:
+        count = chunk.shape[0]
+        cpu.apply(ocio.PackedImageDesc(
+            chunk, count, 1, width, depth, item, item * width, item * width * count
+        ))
+
     threads = threads or os.cpu_count() or 1
     rows = max(4096, -(-flat.shape[0] // (threads * 8)))
     chunks = [flat[i : i + rows] for i in range(0, flat.shape[0], rows)]
@@ -337,7 +371,7 @@ def apply_processor(
 
 
 def _convert_pixels(
-    pixels: np.ndarray, spec: oiio.ImageSpec, cpu: ocio.CPUProcessor, unpremultiply: bool,
+    pixels: np.ndarray, spec: oiio.ImageSpec, processor: ocio.Processor, unpremultiply: bool,
     threads: int | None,
 ) -> tuple[str, ...]:
     indices = _rgb_indices(spec)
@@ -347,17 +381,17 @@ def _convert_pixels(
     has_alpha = 0 <= alpha < pixels.shape[-1] and alpha not in indices
     # Divide by alpha, convert, multiply back (alpha 0 keeps its color, as OIIO's repremult).
     unpremultiply = unpremultiply and has_alpha
-    in_place = indices == [0, 1, 2] and pixels.shape[-1] in (3, 4)
+    cpu = cpu_processor(processor, pixels.dtype)
+    # RGB or RGBA in that order: OCIO runs on the buffer itself and passes alpha through.
+    in_place = indices == [0, 1, 2] and (
+        pixels.shape[-1] == 3 or (pixels.shape[-1] == 4 and alpha == 3)
+    )
     if unpremultiply:
         weight = pixels[..., alpha : alpha + 1].copy()
         weight[weight <= 0] = 1.0
         pixels[..., indices] /= weight
     if in_place:
-        # RGB first: run OCIO on the buffer itself; a fourth channel is kept as it was.
-        kept = pixels[..., 3].copy() if pixels.shape[-1] == 4 else None
         apply_processor(cpu, pixels, threads)
-        if kept is not None:
-            pixels[..., 3] = kept
     else:
         rgb = np.ascontiguousarray(pixels[..., indices])
         apply_processor(cpu, rgb, threads)
@@ -367,7 +401,17 @@ def _convert_pixels(
     return tuple(spec.channelnames[i] for i in indices)
 
 
-def _read(path: Path) -> tuple[list[oiio.ImageSpec], list[np.ndarray]]:
+def _read_format(spec: oiio.ImageSpec, unpremultiply: bool) -> tuple[oiio.TypeDesc, type]:
+    """Half images stay half (OCIO takes them directly; no conversion pass); else float."""
+    formats = spec.channelformats or (spec.format,)
+    if not unpremultiply and all(f == oiio.TypeHalf for f in formats):
+        return oiio.TypeDesc(oiio.UNKNOWN), np.float16  # native: OIIO's fastest read
+    return oiio.TypeDesc(oiio.FLOAT), np.float32
+
+
+def _read(
+    path: Path, unpremultiply: bool = False
+) -> tuple[list[oiio.ImageSpec], list[np.ndarray]]:
     if not path.is_file():
         raise InputError(path, "image not found")
     image = oiio.ImageInput.open(str(path))
@@ -380,11 +424,12 @@ def _read(path: Path) -> tuple[list[oiio.ImageSpec], list[np.ndarray]]:
             spec = oiio.ImageSpec(image.spec())
             if spec.deep:
                 raise InputError(path, "deep images cannot be color-converted")
-            data = image.read_image(subimage, 0, 0, spec.nchannels, oiio.FLOAT)
+            form, dtype = _read_format(spec, unpremultiply)
+            data = image.read_image(subimage, 0, 0, spec.nchannels, form)
             if data is None:
                 raise InputError(path, f"cannot read the pixels: {image.geterror()}")
             specs.append(spec)
-            pixels.append(np.ascontiguousarray(data, dtype=np.float32))
+            pixels.append(np.ascontiguousarray(data, dtype=dtype))
             subimage += 1
     finally:
         image.close()
@@ -502,11 +547,10 @@ def convert_image(
         found = config.getColorSpaceFromFilepath(str(input_path))
         source = found[0] if isinstance(found, tuple) else found  # (name, rule index)
     processor, what = build_processor(config, source, target, display, view, looks)
-    cpu = processor.getOptimizedCPUProcessor(ocio.OPTIMIZATION_DEFAULT)
     unpremultiply = unpremultiply and not _is_linear(processor)  # a matrix commutes with alpha
-    specs, pixels = _read(input_path)
+    specs, pixels = _read(input_path, unpremultiply)
     converted = tuple(
-        _convert_pixels(data, spec, cpu, unpremultiply, threads)
+        _convert_pixels(data, spec, processor, unpremultiply, threads)
         for spec, data in zip(specs, pixels, strict=True)
     )
     if not any(converted):
