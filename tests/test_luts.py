@@ -18,6 +18,9 @@ from sharprgb.cli import main
 from sharprgb.ocio import definitions as d
 from sharprgb.ocio.config import build_config
 from sharprgb.ocio.luts import (
+    ACES_SHAPER,
+    ACES_SHAPER_BREAK_STOPS,
+    ACES_SHAPER_MAX_STOPS,
     CUBE_SIZE,
     CURVE_SIZE,
     DISPLAY_SHAPER,
@@ -53,6 +56,17 @@ DISPLAY_PRIMARIES = {"sRGB - Display": "srgb", "Display P3 - Display": "p3-d65",
                      "Rec.1886 Rec.709 - Display": "srgb"}
 #: The issue's target for greys, met at 65³ (measured 5e-4 to 1.6e-3).
 GREY_TARGET_65 = 2e-3
+#: The ACES views' matrix-first 3D LUTs (ACEScg, ACEScg Log, 33³ LUT to display-linear, then
+#: the display curve), measured p99 0.014-0.019, max 0.062-0.16, typical 0.012-0.016, greys
+#: 3.4e-3 to 5.3e-3 (the toe below 2^-7 is straight, so the darkest greys lose a little).
+MATRIX_3D_P99_BOUND = 0.025
+MATRIX_3D_MAX_BOUND = 0.2
+MATRIX_3D_TYPICAL_BOUND = 0.025
+MATRIX_3D_GREY_BOUND = 7e-3
+#: Pure CLF v3 elements (what a CLF reader that is not OCIO understands).
+CLF_V3_ELEMENTS = {"ProcessList", "Description", "InputDescriptor", "OutputDescriptor", "Info",
+                   "Matrix", "Array", "LUT1D", "LUT3D", "Range", "Log", "LogParams", "Exponent",
+                   "ExponentParams", "ASC_CDL", "IndexMap"}
 
 
 @pytest.fixture(scope="module")
@@ -84,7 +98,7 @@ def test_committed_luts_are_current(config: ocio.Config, manifest: dict) -> None
     assert manifest["cube_size"] == CUBE_SIZE
     on_disk = {p.name for p in LUTS.iterdir()} - {"README.md", "manifest.json"}
     assert on_disk <= set(written), f"not in the manifest: {sorted(on_disk - set(written))}"
-    # The 3D LUTs (about 30 MB) may be left out of a checkout; every other file must be there.
+    # The 3D LUTs (about 40 MB) may be left out of a checkout; every other file must be there.
     missing = set(written) - on_disk
     assert all(name.endswith((".cube", ".spi3d")) for name in missing), sorted(missing)
     for name in sorted(on_disk):
@@ -104,17 +118,21 @@ def test_every_display_view_is_baked(manifest: dict) -> None:
             outputs = [f for f in manifest["files"] if f["output"] == f"{display.name} / {view}"]
             kinds = sorted(f["kind"] for f in outputs)
             expected = ["3D LUT", "3D LUT + shaper", "exact"]
+            stem = lut_stem(display.name, view)
             if view == "Un-tone-mapped":  # a matrix and a per-channel curve: a 1D route
                 expected.append("matrix + 1D")
-                assert lut_stem(display.name, view) + ".spimtx" in names
+            else:  # the ACES views: matrix-first 3D LUTs, as one CLF and as a file chain
+                expected += ["matrix + 3D LUT", "matrix + 3D LUT"]
+                assert {f"{stem}.clf", f"{stem}_acescg_log.spi3d", f"{stem}.ctf"} <= names
+            assert f"{stem}.spimtx" in names
             assert kinds == expected, (display.name, view)
     for illuminant in d.ADAPTATION_ILLUMINANTS:
         stem = illuminant.lower().replace("-", "_") + "_to_d65"
         assert {f"{stem}.spimtx", f"{stem}.clf"} <= names
     assert {"sharp_log.spi1d", "sharp_log.clf", "srgb_display_un_tone_mapped.clf",
-            "srgb_display_aces_1_0_sdr_video.ctf", DISPLAY_SHAPER} <= names
+            "srgb_display_aces_1_0_sdr_video.ctf", DISPLAY_SHAPER, ACES_SHAPER} <= names
     # The ACES tone scale mixes channels: no matrix + 1D chain can hold it.
-    assert not any("aces" in name and name.endswith(".spimtx") for name in names)
+    assert not any("aces" in name and name.endswith(".spi1d") for name in names - {ACES_SHAPER})
 
 
 def test_written_errors_are_within_the_stated_bounds(manifest: dict) -> None:
@@ -128,6 +146,11 @@ def test_written_errors_are_within_the_stated_bounds(manifest: dict) -> None:
             assert entry["chain"] == [f"{stem}.spimtx", DISPLAY_SHAPER], entry
             for key in ("max_error", "p99_error", "typical_error", "grey_error"):
                 assert entry[key] <= CHAIN_BOUND, (key, entry)
+        elif entry["kind"] == "matrix + 3D LUT":
+            assert entry["p99_error"] <= MATRIX_3D_P99_BOUND, entry
+            assert entry["max_error"] <= MATRIX_3D_MAX_BOUND, entry
+            assert entry["typical_error"] <= MATRIX_3D_TYPICAL_BOUND, entry
+            assert entry["grey_error"] <= MATRIX_3D_GREY_BOUND, entry
         else:
             assert entry["typical_error"] <= TYPICAL_BOUND, entry
             assert entry["grey_error"] <= GREY_BOUND, entry
@@ -158,6 +181,78 @@ def test_cube_and_spi3d_spot_check(config: ocio.Config) -> None:
         assert np.abs(spi3d - reference).max() < 0.07, display + view
         grey_error = np.abs(cube[:200] - reference[:200]).max()
         assert grey_error < 3.5e-3, f"{view}: greys off by {grey_error}"
+
+
+def test_matrix_first_3d_luts_beat_the_sharp_log_ones(manifest: dict) -> None:
+    """Lining the grid up with ACEScg and leaving the display curve out of the LUT is the point.
+
+    Same grid, same colors, same 33³: the matrix-first route must be at least 1.5 times as
+    close at the 99th percentile of the colors the display shows and on the ColorChecker
+    (measured 2.0-10.9x; Display P3 gains least), and 1.4 times at the worst color (measured
+    1.6-4.5x).
+    """
+    entries = {f["name"]: f for f in manifest["files"]}
+    for display in d.DISPLAYS:
+        stem = lut_stem(display.name, display.views[1])
+        sharp_log = entries[f"{stem}.spi3d"]
+        for name in (f"{stem}.clf", f"{stem}_acescg_log.spi3d"):
+            for key in ("p99_error", "typical_error"):
+                assert entries[name][key] * 1.5 < sharp_log[key], (name, key)
+            assert entries[name]["max_error"] * 1.4 < sharp_log["max_error"], name
+
+
+def test_matrix_first_aces_luts_follow_the_view(config: ocio.Config) -> None:
+    """Re-measure the CLF and the five-file chain, independently of the build's grid."""
+    rng = np.random.default_rng(17)
+    greys = np.geomspace(2**-6, 16.0, 100)[:, None] * np.ones(3)
+    mild = rng.uniform(0.05, 2.0, (3000, 1)) * (1 + rng.uniform(-0.3, 0.3, (3000, 3)))
+    linear = np.concatenate([greys, mild])
+    for display in d.DISPLAYS:
+        view = display.views[1]
+        stem = lut_stem(display.name, view)
+        transform = ocio.DisplayViewTransform("Linear Sharp RGB", display.name, view)
+        reference = np.clip(run(config.getProcessor(transform).getDefaultCPUProcessor(),
+                                linear), 0, 1)
+        clf = np.clip(run(file_cpu(LUTS / f"{stem}.clf"), linear), 0, 1)
+        chain = linear
+        for name in (f"{stem}.spimtx", ACES_SHAPER, f"{stem}_acescg_log.spi3d",
+                     DISPLAY_SHAPER, lut_stem(display.name, "Un-tone-mapped") + ".spi1d"):
+            chain = run(file_cpu(LUTS / name), chain)
+        assert np.abs(clf - reference).max() < 0.02, display.name  # measured 0.004-0.009
+        assert np.abs(chain - clf).max() < 2e-3, display.name  # tables vs exact ops: 3e-4
+        assert np.abs(clf[:100] - reference[:100]).max() < 5e-3, display.name  # greys
+
+
+def test_aces_clf_is_pure_clf_v3_and_starts_in_acescg(config: ocio.Config) -> None:
+    """No OCIO-only element: a CLF reader that is not OCIO (Flame, Resolve) can apply it."""
+    import xml.etree.ElementTree as ElementTree
+
+    # Independent matrix: colour-science's AP1 primaries in sharprgb.spaces (Bradford to D65).
+    to_acescg = (COLOR_SPACES["acescg"].matrix_from_XYZ_D65
+                 @ np.linalg.inv(COLOR_SPACES["sharp"].matrix_from_XYZ_D65))
+    for display in d.DISPLAYS:
+        stem = lut_stem(display.name, display.views[1])
+        root = ElementTree.parse(LUTS / f"{stem}.clf").getroot()
+        tags = {element.tag for element in root.iter()}
+        assert tags <= CLF_V3_ELEMENTS, tags - CLF_V3_ELEMENTS
+        assert root.get("compCLFversion") == "3"
+        operators = [child.tag for child in root if child.tag not in ("Description", "Info")]
+        assert operators[:3] == ["Matrix", "Log", "LUT3D"], operators
+        assert root.find("LUT3D/Array").get("dim") == f"{CUBE_SIZE} {CUBE_SIZE} {CUBE_SIZE} 3"
+        spimtx = np.loadtxt(LUTS / f"{stem}.spimtx")
+        np.testing.assert_allclose(spimtx[:, :3], to_acescg, atol=1e-9)
+
+
+def test_acescg_log_shaper_closed_form() -> None:
+    """log2 above the break, the slope-matched straight line below, 0 at 0, 1 at 2^5."""
+    top, low = 2.0**ACES_SHAPER_MAX_STOPS, 2.0**ACES_SHAPER_BREAK_STOPS
+    toe = ACES_SHAPER_BREAK_STOPS - 1 / np.log(2)
+    x = np.concatenate([np.linspace(0, low, 50), np.geomspace(low, top, 500)])
+    expected = np.where(x >= low, (np.log2(np.maximum(x, low)) - toe), x / (low * np.log(2)))
+    expected /= ACES_SHAPER_MAX_STOPS - toe
+    got = run(file_cpu(LUTS / ACES_SHAPER), x[:, None] * np.ones(3))[:, 0]
+    assert np.abs(got - expected).max() < SHAPER_BOUND
+    assert abs(got[0]) < 1e-7 and abs(got[-1] - 1) < 1e-6
 
 
 def test_greys_meet_the_target_at_65(config: ocio.Config, tmp_path: Path) -> None:

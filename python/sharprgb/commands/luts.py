@@ -13,16 +13,19 @@ Bake, for every display/view seen from Linear Sharp RGB, a Resolve .cube (65536-
 Log shaper + 33^3 3D LUT), a .spi3d (input Sharp Log; apply sharp_log.spi1d first) and an
 exact .clf (or .ctf for the ACES views); the Sharp Log shaper; and each adaptation matrix as
 .spimtx and .clf.  For the Un-tone-mapped views (a matrix and a per-channel curve) also a
-near-exact chain for OCIO v1 hosts: <view>.spimtx, display_shaper.spi1d, <view>.spi1d.
+near-exact chain for OCIO v1 hosts: <view>.spimtx, display_shaper.spi1d, <view>.spi1d.  For
+the ACES views a matrix-first 3D LUT (Linear Sharp RGB to ACEScg, ACEScg Log, 3D LUT to
+display-linear, display curve), as one pure CLF v3 <view>.clf and as a chain of files
+(<view>.spimtx, acescg_log.spi1d, <view>_acescg_log.spi3d, then the display curve files).
 Each file is read back by OCIO and compared with the config on a dense grid; the errors
 (overall, ColorChecker, greys, and cells free of display clipping) go into manifest.json and
 README.md in the output folder.
 
-The 3D LUTs are close on greys (2e-3 to 3e-3 at 33^3, 5e-4 to 1.6e-3 at 65^3) but not
-near the display's gamut edge, where a display channel is a small difference of large Sharp
-RGB values and the display curve and clamp bend inside a LUT cell; that error falls only
-like 1 / size.
---cube-size 65 bakes 65^3 LUTs (about 150 MB in all, against about 30 MB at 33^3).
+The Sharp Log 3D LUTs are close on greys (2e-3 to 3e-3 at 33^3, 5e-4 to 1.6e-3 at 65^3) but
+not near the display's gamut edge, where a display channel is a small difference of large
+Sharp RGB values and the display curve and clamp bend inside a LUT cell; that error falls
+only like 1 / size.  The matrix-first ACES LUTs are three to six times closer there.
+--cube-size 65 bakes 65^3 LUTs (about 250 MB in all, against about 50 MB at 33^3).
 """
 
 
@@ -54,8 +57,13 @@ def run_build(args: argparse.Namespace) -> int:
         raise SharpRGBError("--grid needs at least 2 points per axis")
     results = build_luts(args.output, cube_size=args.cube_size, progress=not args.quiet,
                          steps=args.grid)
-    worst = max((r for r in results if r.kind.startswith("3D")), key=lambda r: r.max_error)
     exact = max(r.max_error for r in results if r.kind in ("exact", "matrix"))
     print(f"wrote {len(results)} files and manifest.json, README.md to {args.output}")
-    print(f"3D LUTs: worst {worst.max_error:.2g} ({worst.name}); exact files within {exact:.2g}")
+    for label, kinds in (("Sharp Log 3D LUTs", ("3D LUT", "3D LUT + shaper")),
+                         ("matrix-first 3D LUTs", ("matrix + 3D LUT",))):
+        chosen = [r for r in results if r.kind in kinds]
+        worst = max(chosen, key=lambda r: r.max_error)
+        p99 = max(r.p99_error for r in chosen)
+        print(f"{label}: worst {worst.max_error:.2g} ({worst.name}), p99 up to {p99:.2g}")
+    print(f"exact files within {exact:.2g}")
     return 0

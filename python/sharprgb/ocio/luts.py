@@ -18,6 +18,13 @@ views), a near-exact chain for OCIO v1 hosts and other file chainers:
   down to display-linear 1e-10 (a single table uniform in display-linear cannot: Gamma 2.2
   and Rec.1886 are powers whose slope is infinite at 0);
 
+and, for the ACES views (whose tone scale mixes channels, so no 1D route exists), a
+matrix-first 3D LUT: Linear Sharp RGB to ACEScg (``<display>_<view>.spimtx``), the ACEScg
+Log shaper (``acescg_log.spi1d``), a 3D LUT to *display-linear* values
+(``<display>_<view>_acescg_log.spi3d``), then the display's own curve files
+(``display_shaper.spi1d``, ``<display>_un_tone_mapped.spi1d``); and the same as one pure CLF
+v3 file, ``<display>_<view>.clf`` (Matrix, Log, LUT3D, Exponent: no OCIO-only element).
+
 plus the shaper (``sharp_log.spi1d``, exact ``sharp_log.clf``) and each adaptation's matrix
 (``<illuminant>_to_d65.spimtx`` and ``.clf``, on Linear Sharp RGB values).  Every file is
 evaluated by OCIO itself (a FileTransform) on a dense grid and compared with the config's
@@ -29,12 +36,13 @@ power with infinite slope at 0 for Gamma 2.2 / Rec.1886) and the clamp at 0 and 
 sharply there, in a place no per-channel shaper can line up with the grid.  The error of such
 a cell shrinks only like 1 / size (measured: p99 over unclipped cells 0.025, 0.0096, 0.0052,
 0.0025 at 17³, 33³, 65³, 129³ on Rec.1886), not like 1 / size²; neither a per-view shaper
-range (-12..+3 or -14..+2 stops) nor a power-law shaper changed it, and cutting the range to
-the un-tone-mapped views' +2 stops breaks over-exposed saturated colors.  The cause is the
-matrix: with Sharp-to-display primaries applied before a display-linear log shaper (which a
-.cube cannot hold), a 33³ LUT for sRGB or Display P3 Un-tone-mapped is within 1e-3 on every
-color.  Greys and mild colors interpolate smoothly.  33³ is shipped (about 30 MB): 65³
-quarters the grey error but makes the folder 150 MB (``--cube-size 65`` bakes it).
+range (-12..+3 or -14..+2 stops) nor a power-law shaper changed it.  The cause is the matrix,
+which a .cube cannot hold.  Where a matrix may come first, the ACES views' 3D LUTs are lined
+up with ACEScg (where the ACES transforms clamp and tone-map) and stop before the display
+curve (applied exactly afterwards), which leaves the LUT smooth: at 33³ p99 0.014-0.019
+instead of 0.041-0.13, and the ColorChecker 0.012-0.016 instead of 0.027-0.16 (the
+Un-tone-mapped views need no 3D LUT there: their matrix + 1D chains are near-exact).  33³ is
+shipped (about 50 MB in all); ``--cube-size 65`` bakes the larger ones (see the README).
 """
 
 from __future__ import annotations
@@ -60,6 +68,8 @@ __all__ = [
     "CURVE_SIZE",
     "DISPLAY_SHAPER_POWER",
     "DISPLAY_SHAPER",
+    "ACES_SHAPER",
+    "acescg_log",
     "matrix_and_curve",
     "LutFile",
     "lut_stem",
@@ -72,7 +82,7 @@ __all__ = [
     "read_manifest",
 ]
 
-#: Edge length of the shipped 3D LUTs (33³ keeps luts/ near 30 MB; 65³ would be 150 MB).
+#: Edge length of the shipped 3D LUTs (33³ keeps luts/ near 50 MB; 65³ would be 250 MB).
 CUBE_SIZE = 33
 #: Entries of the 1D shaper tables (the most the .cube specification allows): the tables are
 #: uniform in *linear* input, so they need this many to follow the log curve near black.
@@ -86,6 +96,16 @@ MEASURE_STEPS = 97
 #: Exposures (stops) at which the ColorChecker is measured, and the grey ramp's range.
 TYPICAL_STOPS = tuple(range(-8, 3))
 GREY_STOPS = (-9.0, 5.0)
+
+#: The ACES views' matrix-first 3D LUTs take ACEScg (AP1) values through "ACEScg Log": log2
+#: mapping 2**ACES_SHAPER_MAX_STOPS to 1, slope-matched linear below 2**ACES_SHAPER_BREAK_STOPS
+#: down to 0 at 0 (tuned on the build grid: 5 / -7 beat ACEScct's own range by 30-50 %).
+ACES_SHAPER_MAX_STOPS = 5.0
+ACES_SHAPER_BREAK_STOPS = -7.0
+#: File name and label of that shaper; the ACEScg space the chains start with.
+ACES_SHAPER = "acescg_log.spi1d"
+ACESCG_LOG = "ACEScg Log"
+ACESCG = "ACEScg"
 
 CLF = "Academy/ASC Common LUT Format"
 CTF = "Color Transform Format"
@@ -110,6 +130,8 @@ class LutFile:
     kind
         ``3D LUT + shaper``, ``3D LUT``, ``exact``, ``matrix + 1D`` (a display curve, measured
         as the chain ``<stem>.spimtx``, ``display_shaper.spi1d``, ``<stem>.spi1d``),
+        ``matrix + 3D LUT`` (an ACES view: Linear Sharp RGB to ACEScg, ACEScg Log, a 3D LUT
+        to display-linear, then the display curve; one pure-CLF file, or a chain of files),
         ``shaper`` or ``matrix``.
     input
         What the file expects: ``Linear Sharp RGB`` or ``Sharp Log``.
@@ -133,7 +155,9 @@ class LutFile:
     interior_p99
         99th percentile of the same.
     chain
-        For ``matrix + 1D``: the files to apply before this one, in order.
+        For chains: the files to apply before this one, in order.
+    then
+        For chains: the files to apply after this one, in order.
     """
 
     name: str
@@ -148,6 +172,7 @@ class LutFile:
     interior_error: float | None = None
     interior_p99: float | None = None
     chain: list[str] | None = None
+    then: list[str] | None = None
 
 
 def lut_stem(display: str, view: str) -> str:
@@ -358,6 +383,84 @@ def _display_curve(config: ocio.Config, curve: ocio.GroupTransform, shaper: np.n
     return _spi1d(np.clip(encoded.astype(np.float64), 0.0, 1.0))[0]
 
 
+def acescg_log() -> ocio.LogCameraTransform:
+    """The ACEScg Log shaper of the ACES views' matrix-first 3D LUTs (ACEScg in, 0-1 out).
+
+    log2, scaled so that 2 ** :data:`ACES_SHAPER_MAX_STOPS` encodes to 1; below 2 **
+    :data:`ACES_SHAPER_BREAK_STOPS` a straight line of the same slope that reaches 0 at 0.
+
+    Examples
+    --------
+    >>> cpu = ocio.Config.CreateRaw().getProcessor(acescg_log()).getDefaultCPUProcessor()
+    >>> [round(v, 4) for v in cpu.applyRGB([0.0, 2.0 ** ACES_SHAPER_MAX_STOPS, 0.18])]
+    [0.0, 1.0, 0.444]
+    """
+    toe = ACES_SHAPER_BREAK_STOPS - 1.0 / np.log(2.0)  # where the straight toe meets 0
+    span = ACES_SHAPER_MAX_STOPS - toe
+    return ocio.LogCameraTransform(
+        linSideBreak=[2.0**ACES_SHAPER_BREAK_STOPS] * 3, base=2.0,
+        logSideSlope=[1.0 / span] * 3, logSideOffset=[-toe / span] * 3,
+    )
+
+
+def _matrix_between(config: ocio.Config, source: str, target: str) -> ocio.MatrixTransform:
+    group = config.getProcessor(source, target).getOptimizedProcessor(
+        ocio.OPTIMIZATION_DEFAULT).createGroupTransform()
+    transforms = list(group)
+    if len(transforms) != 1 or not isinstance(transforms[0], ocio.MatrixTransform):
+        raise ValueError(f"{source} -> {target} is not one matrix")
+    return transforms[0]
+
+
+def _spi3d(values: np.ndarray, size: int) -> str:
+    """A .spi3d holding ``values`` (size³ x 3, blue fastest, as OCIO's Lut3DTransform)."""
+    index = np.stack(np.meshgrid(*[np.arange(size)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    rows = [f"{i} {j} {k} {r:.7f} {g:.7f} {b:.7f}"
+            for (i, j, k), (r, g, b) in zip(index.tolist(), values.tolist(), strict=True)]
+    return "\n".join(["SPILUT 1.0", "3 3", f"{size} {size} {size}", *rows, ""])
+
+
+def _aces_chain(
+    config: ocio.Config, display: str, view: str, curve: ocio.GroupTransform, cube_size: int
+) -> tuple[ocio.MatrixTransform, str, str]:
+    """An ACES view as matrix, ACEScg Log, 3D LUT (to display-linear) and the display curve.
+
+    The 3D LUT holds the view *before* its display curve: the curve (an sRGB piece or a
+    power, steep near black) is applied exactly afterwards, so the LUT only interpolates the
+    tone scale and gamut mapping, and the grid is aligned with ACEScg, where the ACES
+    transforms clamp and tone-map.  Returns the matrix, the .spi3d and the pure-CLF file.
+    """
+    matrix = _matrix_between(config, d.SCENE_LINEAR, ACESCG)
+    shaper = acescg_log()
+    to_nodes = ocio.GroupTransform([
+        ocio.LogCameraTransform(shaper.getLinSideBreakValue(), shaper.getBase(),
+                                shaper.getLogSideSlopeValue(), shaper.getLogSideOffsetValue(),
+                                direction=ocio.TRANSFORM_DIR_INVERSE),
+        ocio.MatrixTransform(matrix.getMatrix(), direction=ocio.TRANSFORM_DIR_INVERSE),
+        ocio.DisplayViewTransform(d.SCENE_LINEAR, display, view),
+    ])
+    axis = np.linspace(0.0, 1.0, cube_size)
+    nodes = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+    encoded = _apply(_cpu(config, to_nodes), nodes)
+    inverse_curve = ocio.Config.CreateRaw().getProcessor(curve, ocio.TRANSFORM_DIR_INVERSE)
+    display_linear = _apply(inverse_curve.getDefaultCPUProcessor(), encoded)
+    lut = ocio.Lut3DTransform(cube_size)
+    lut.setData(np.ascontiguousarray(display_linear.reshape(-1)))
+    lut.setInterpolation(ocio.INTERP_TETRAHEDRAL)
+    clf = ocio.GroupTransform([matrix, shaper, lut, *curve]).write(formatName=CLF, config=config)
+    return matrix, _spi3d(display_linear, cube_size), clf
+
+
+def _spi1d_of(transform: ocio.Transform, low: float, high: float, size: int) -> str:
+    """A one-component .spi1d of ``transform`` on ``size`` points uniform over [low, high]."""
+    ramp = np.linspace(low, high, size)
+    encoded = _apply(ocio.Config.CreateRaw().getProcessor(transform).getDefaultCPUProcessor(),
+                     np.repeat(ramp[:, None], 3, 1))
+    lines = ["Version 1", f"From {low:.9g} {high:.9g}", f"Length {size}", "Components 1", "{",
+             *(f"    {value:.7f}" for value in encoded[:, 0]), "}", ""]
+    return "\n".join(lines)
+
+
 def _spimtx(matrix: np.ndarray) -> str:
     rows = [" ".join(f"{v:.12g}" for v in (*row, 0.0)) for row in np.asarray(matrix)]
     return "\n".join(rows) + "\n"
@@ -375,10 +478,14 @@ class LutText:
     display: str | None = None
     view: str | None = None
     look: str | None = None
-    #: Files applied, each as its own FileTransform, before this one (matrix + 1D chains).
+    #: Files applied, each as its own FileTransform, before this one (the chains).
     chain: tuple[str, ...] = ()
-    #: The config's transform a matrix or the display shaper is measured against.
+    #: Files applied after this one (a matrix + 3D LUT chain's display curve).
+    then: tuple[str, ...] = ()
+    #: The config's transform a matrix or a shaper is measured against.
     reference: ocio.Transform | None = None
+    #: The input range a shaper is measured over.
+    domain: tuple[float, float] = (1e-4, 1.0)
 
 
 def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> list[LutText]:
@@ -395,6 +502,9 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
     texts: list[LutText] = []
     shaper_text, shaper = _display_shaper()
     for display in d.DISPLAYS:
+        curve_file = f"{lut_stem(display.name, 'Un-tone-mapped')}.spi1d"
+        _, display_curve = matrix_and_curve(config.getProcessor(
+            ocio.DisplayViewTransform(d.SCENE_LINEAR, display.name, "Un-tone-mapped")))
         for view in display.views:
             label = f"{display.name} / {view}"
             for name, text in bake_display_view(config, display.name, view, cube_size).items():
@@ -407,11 +517,22 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
                 texts.append(LutText(name, text, kind, input_, label, display.name, view))
             processor = config.getProcessor(
                 ocio.DisplayViewTransform(d.SCENE_LINEAR, display.name, view))
+            stem = lut_stem(display.name, view)
             split = matrix_and_curve(processor)
-            if split is None:  # the ACES views: no matrix + per-channel curve exists
+            if split is None:  # the ACES views: no per-channel curve; a matrix-first 3D LUT
+                matrix, spi3d, clf = _aces_chain(config, display.name, view, display_curve,
+                                                 cube_size)
+                values = np.array(matrix.getMatrix()).reshape(4, 4)[:3, :3]
+                texts.append(LutText(f"{stem}.spimtx", _spimtx(values), "matrix",
+                                     d.SCENE_LINEAR, ACESCG, reference=matrix))
+                texts.append(LutText(f"{stem}_acescg_log.spi3d", spi3d, "matrix + 3D LUT",
+                                     d.SCENE_LINEAR, label, display.name, view,
+                                     chain=(f"{stem}.spimtx", ACES_SHAPER),
+                                     then=(DISPLAY_SHAPER, curve_file)))
+                texts.append(LutText(f"{stem}.clf", clf, "matrix + 3D LUT", d.SCENE_LINEAR,
+                                     label, display.name, view))
                 continue
             matrix, curve = split
-            stem = lut_stem(display.name, view)
             values = np.array(matrix.getMatrix()).reshape(4, 4)[:3, :3]
             texts.append(LutText(f"{stem}.spimtx", _spimtx(values), "matrix", d.SCENE_LINEAR,
                                  f"{display.name}, {DISPLAY_LINEAR}", reference=matrix))
@@ -427,6 +548,9 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
                                       direction=ocio.TRANSFORM_DIR_INVERSE)
     texts.append(LutText(DISPLAY_SHAPER, shaper_text, "shaper", DISPLAY_LINEAR, DISPLAY_SHAPED,
                          reference=exponent))
+    top = 2.0**ACES_SHAPER_MAX_STOPS
+    texts.append(LutText(ACES_SHAPER, _spi1d_of(acescg_log(), 0.0, top, SHAPER_SIZE), "shaper",
+                         ACESCG, ACESCG_LOG, reference=acescg_log(), domain=(0.0, top)))
     for adaptation in standard_adaptations():
         stem = f"{adaptation.slug}_to_d65"
         output = f"{d.SCENE_LINEAR}, {adaptation.look_name}"
@@ -460,10 +584,15 @@ class _Measurer:
         self.ramp = np.repeat(ramp[:, None], 3, axis=1).astype(np.float32)
         # The display shaper follows x^(1/8) above 1e-4; below, its table is straight and the
         # curve files, baked against that table, compensate (the chains are measured whole).
-        display_ramp = np.linspace(1e-4, 1.0, 20001)
-        self.display_ramp = np.repeat(display_ramp[:, None], 3, axis=1).astype(np.float32)
+        self.ramps: dict[tuple[float, float], np.ndarray] = {}
         axis = np.linspace(0.0, 4.0, 17)
         self.cube = np.stack(np.meshgrid(axis, axis, axis, indexing="ij"), -1).reshape(-1, 3)
+
+    def _ramp(self, domain: tuple[float, float]) -> np.ndarray:
+        if domain not in self.ramps:
+            ramp = np.linspace(*domain, 20001)
+            self.ramps[domain] = np.repeat(ramp[:, None], 3, axis=1).astype(np.float32)
+        return self.ramps[domain]
 
     def _display_reference(self, display: str, view: str) -> tuple:
         key = (display, view)
@@ -491,6 +620,7 @@ class _Measurer:
         # Each file of a chain is its own processor, as in a host's node chain (one OCIO
         # processor would resample the two 1D LUTs into one).
         before = [_file_cpu(path.parent / name) for name in lut.chain]
+        after = [_file_cpu(path.parent / name) for name in lut.then]
         if lut.display is not None:
             grid_ref, typical_ref, showable, interior = self._display_reference(
                 lut.display, lut.view)
@@ -499,18 +629,19 @@ class _Measurer:
             typical = self.inputs["typical_log" if log_input else "typical_linear"]
             for step in before:
                 grid, typical = _apply(step, grid), _apply(step, typical)
-            grid_out = _apply(cpu, grid)
+            grid_out, typical_out = _apply(cpu, grid), _apply(cpu, typical)
+            for step in after:
+                grid_out, typical_out = _apply(step, grid_out), _apply(step, typical_out)
             max_error, p99 = _errors(grid_out, grid_ref, showable, clip=True)
             interior_error, interior_p99 = _errors(grid_out, grid_ref, interior, clip=True)
-            typical_out = _apply(cpu, typical)
             typical_error, _ = _errors(typical_out, typical_ref, None, clip=True)
             greys = self.inputs["greys"]
             grey_error, _ = _errors(typical_out[greys], typical_ref[greys], None, clip=True)
-            if lut.chain:  # no LUT cells: "interior" means nothing for 1D tables
-                interior_error = interior_p99 = None
+            if lut.chain or lut.kind == "matrix + 3D LUT":
+                interior_error = interior_p99 = None  # no Sharp Log cells to speak of
             return max_error, p99, typical_error, grey_error, interior_error, interior_p99
         if lut.reference is not None:
-            values = self.cube if lut.kind == "matrix" else self.display_ramp
+            values = self.cube if lut.kind == "matrix" else self._ramp(lut.domain)
             reference = _apply(_cpu(self.config, lut.reference), values)
             max_error, p99 = _errors(_apply(cpu, values), reference, None, clip=False)
             return max_error, p99, None, None, None, None
@@ -565,7 +696,8 @@ def build_luts(
             errors = [_round(value) for value in measure(lut, path)]
             results.append(LutFile(lut.name, lut.kind, lut.input, lut.output,
                                    sha256_of(lut.text), *errors,
-                                   chain=list(lut.chain) or None))
+                                   chain=list(lut.chain) or None,
+                                   then=list(lut.then) or None))
             bar.advance(task)
     _write_manifest(folder, results, cube_size, steps)
     for name in previous - {r.name for r in results}:  # files an older build wrote
@@ -624,9 +756,20 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "  two 1D tables in one processor into one resampled table (error up to 3e-3; OCIO 2",
         "  hosts should read the `.clf` anyway).  The ACES views have no such route: their",
         "  tone scale (the RRT/ODT) mixes the channels, so no per-channel curve after a matrix",
-        "  can hold it; use the exact `*.ctf` (or the 3D LUTs).",
-        "* OCIO 2.x, Flame and other CLF readers: `*.clf`, exact (one matrix and the display",
-        "  curve); the ACES views, whose fixed functions CLF cannot express, as exact `*.ctf`.",
+        "  can hold it; they get the matrix-first 3D route below.",
+        "* OCIO v1 hosts and others that chain files, ACES views (kind *matrix + 3D LUT*):",
+        "  `<display>_<view>.spimtx` (Linear Sharp RGB to ACEScg), `acescg_log.spi1d`",
+        f"  (log2, 1 at 2^{ACES_SHAPER_MAX_STOPS:g}, straight below"
+        f" 2^{ACES_SHAPER_BREAK_STOPS:g} down to 0 at 0),",
+        "  `<display>_<view>_acescg_log.spi3d` (to display-linear), then the display's",
+        f"  `{DISPLAY_SHAPER}` and `<display>_un_tone_mapped.spi1d`: five nodes, three to",
+        "  six times closer than the Sharp Log 3D LUTs on saturated colors and the",
+        "  ColorChecker.",
+        "* OCIO 2.x, Flame and other CLF readers: `*.clf`.  Un-tone-mapped views: exact (one",
+        "  matrix and the display curve).  ACES views: the matrix-first 3D route in one pure",
+        "  CLF v3 file (Matrix, Log, LUT3D, Exponent), for CLF readers that are not OCIO;",
+        "  OCIO itself should read the exact `*.ctf` (OCIO's CLF superset, which holds the",
+        "  ACES fixed functions).",
         "* White balance to D65 (the config's looks): `*_to_d65.spimtx` or `.clf`, applied to",
         "  Linear Sharp RGB values.",
         "",
@@ -638,8 +781,8 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "  greys from -9 to +5 stops; **greys**: the greys alone.",
         f"* **interior**, **interior p99**: the grid points inside a {cube_size}³ cell none of",
         "  whose 8 nodes the display clips (no clamp kink inside the cell).",
-        "* *matrix + 1D*: the same grid and colors through the three files, each read by OCIO",
-        "  as its own FileTransform (as host nodes apply them).",
+        "* *matrix + 1D*, *matrix + 3D LUT* chains: the same grid and colors through the",
+        "  files, each read by OCIO as its own FileTransform (as host nodes apply them).",
         "* Matrices: a 17³ grid over [0, 4] against the config's matrix; `sharp_log.spi1d`: a",
         f"  ramp over its whole range; `{DISPLAY_SHAPER}`: against x^(1/{DISPLAY_SHAPER_POWER})"
         " over",
@@ -654,14 +797,25 @@ def _readme(results: list[LutFile], cube_size: int, steps: int) -> str:
         "grid, so those cells err by up to a third of the code range, and the error falls only",
         "like 1 / size (on Rec.1886, p99 over unclipped cells: 0.025, 0.0096, 0.0052, 0.0025",
         "at 17³, 33³, 65³, 129³).  Changing the shaper's range (-12..+3 or -14..+2 stops) or",
-        "using a power-law shaper did not help.  The matrix is the cause: applying the",
-        "Sharp-to-display matrix first, then a display-linear log shaper (a .cube cannot hold",
-        "a matrix), a 33³ LUT for sRGB or Display P3 Un-tone-mapped is within 1e-3 on every",
-        "color; the *matrix + 1D* chains take that route to its end and need no 3D LUT at all.",
-        "Greys are smooth: within about",
-        f"{_format(max((r.grey_error or 0) for r in results))}"
-        f" at {cube_size}³ (5e-4 to 1.6e-3 at 65³; `sharprgb luts build --cube-size 65` bakes",
-        "those, about 150 MB in all).  Use the exact CLF/CTF wherever the host reads one.",
+        "using a power-law shaper did not help.  The matrix is the cause, and a `.cube` cannot",
+        "hold one: use the `.cube` only where nothing else is read.",
+        "",
+        "Where a matrix may come first, the error drops.  The Un-tone-mapped views then need",
+        "no 3D LUT at all (the *matrix + 1D* chains).  The ACES views' *matrix + 3D LUT* files",
+        "line the grid up with ACEScg, where the ACES transforms clamp and tone-map, and stop",
+        "before the display curve, which is applied exactly afterwards; the LUT is then smooth",
+        "except where the output transform clips to the display gamut.  Measured with",
+        "`sharprgb luts build --cube-size 65` (files about 8 MB each, so not shipped): p99",
+        "0.0036-0.0054, ColorChecker 0.0043-0.012, max 0.016-0.097, greys 9e-4 to 4.9e-3 (the",
+        "straight toe under 2^-7 costs the Gamma 2.2 and Rec.1886 powers their darkest greys);",
+        "the Sharp Log `.cube` at 65³: p99 0.014-0.072, ColorChecker 0.0038-0.029, greys",
+        "5e-4 to 1.6e-3.  No 3D LUT of an ACES view reached 2e-3 on every color the display",
+        "shows, in any input space tried (Linear Sharp RGB, ACES2065-1, ACEScg, ACEScct,",
+        "display-linear): the ACES output transforms clamp to the display gamut after a tone",
+        "scale run in ACEScg, and no single grid lines up with both.  Greys:",
+        f"within {_format(max((r.grey_error or 0) for r in results if r.kind.startswith('3D')))}"
+        f" at {cube_size}³ for the Sharp Log LUTs.  Use the exact CLF/CTF wherever the host",
+        "reads one.",
         "",
         "| file | kind | input | output | max | p99 | typical | greys | interior "
         "| interior p99 |",
