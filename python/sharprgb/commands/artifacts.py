@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-PARTS = ("ocio", "luts", "palette-figures", "validation-figures")
+PARTS = ("ocio", "luts", "lut-figures", "palette-figures", "validation-figures")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -15,7 +15,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="regenerate the committed configs, LUTs and docs pictures",
         description=(
             "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
-            "(sharprgb luts build), docs/images/palettes/ and docs/images/validation/ with the "
+            "(sharprgb luts build), docs/images/luts/, docs/images/palettes/ and "
+            "docs/images/validation/ with the "
             "results table of docs/validation.md. Tests fail when the committed ones are stale."
         ),
     )
@@ -38,6 +39,10 @@ def run(args: argparse.Namespace) -> int:
         status = main(["luts", "build", "--output", str(root / "luts")])
         if status:
             return status
+    if "lut-figures" in parts:
+        from sharprgb.ocio.lut_figures import DOC_FIGURE, write_lut_figure
+
+        print(write_lut_figure(root / "docs" / DOC_FIGURE, root / "luts"))
     if "palette-figures" in parts:
         from sharprgb.palette.figures import write_doc_figures
 
