@@ -22,20 +22,24 @@ def pixels(path: Path) -> np.ndarray:
     return np.asarray(data, dtype=np.int16)
 
 
+def assert_same_picture(fresh_path: Path, committed_path: Path, message: str) -> None:
+    """The committed picture is the fresh one, up to a code value on a few pixels."""
+    fresh, committed = pixels(fresh_path), pixels(committed_path)
+    assert fresh.shape == committed.shape, message
+    # A CPU with other rounding may move a pixel by a code value; more is a stale picture.
+    differing = np.mean(np.abs(fresh - committed).max(axis=-1) > 1)
+    assert differing < 1e-3, message
+
+
 def test_validation_doc_figures_are_current(tmp_path):
     docs = tmp_path / "docs"
     docs.mkdir()
     shutil.copy(DOCS / "validation.md", docs / "validation.md")
     write_validation_doc_figures(docs)
     for name in DOC_PICTURES.values():
-        fresh, committed = (
-            pixels(docs / "images/validation" / name),
-            pixels(DOCS / "images/validation" / name),
-        )
-        assert fresh.shape == committed.shape, name
-        # A CPU with other rounding may move a pixel by a code value; more is a stale picture.
-        differing = np.mean(np.abs(fresh - committed).max(axis=-1) > 1)
-        assert differing < 1e-3, f"{name} is stale: run `make artifacts`"
+        assert_same_picture(docs / "images/validation" / name,
+                            DOCS / "images/validation" / name,
+                            f"{name} is stale: run `make artifacts`")
     assert (docs / "images/validation/table.md").read_text() == (
         DOCS / "images/validation/table.md"
     ).read_text(), "docs/images/validation/table.md is stale: run `make artifacts`"

@@ -5,30 +5,19 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import OpenImageIO as oiio
 import PyOpenColorIO as ocio
 
 from sharprgb.ocio.lut_figures import DOC_FIGURE, lut_error_map, write_lut_figure
+from test_doc_figures import assert_same_picture
 
 ROOT = Path(__file__).resolve().parents[1]
 LUTS = ROOT / "luts"
 
 
-def pixels(path: Path) -> np.ndarray:
-    image = oiio.ImageInput.open(str(path))
-    assert image is not None, oiio.geterror()
-    data = image.read_image(format="uint8")
-    image.close()
-    return np.asarray(data, dtype=np.int16)
-
-
 def test_lut_figure_is_current(tmp_path: Path) -> None:
-    fresh = pixels(write_lut_figure(tmp_path / "figure.png", LUTS))
-    committed = pixels(ROOT / "docs" / DOC_FIGURE)
-    assert fresh.shape == committed.shape
-    # A CPU with other rounding may move a pixel by a code value; more is a stale picture.
-    differing = np.mean(np.abs(fresh - committed).max(axis=-1) > 1)
-    assert differing < 1e-3, "docs/images/luts/ is stale: run `make artifacts`"
+    assert_same_picture(write_lut_figure(tmp_path / "figure.png", LUTS),
+                        ROOT / "docs" / DOC_FIGURE,
+                        "docs/images/luts/ is stale: run `make artifacts`")
 
 
 def test_error_map_against_a_direct_evaluation() -> None:

@@ -33,6 +33,7 @@ __all__ = [
     "OBSERVERS",
     "observer_name",
     "get_cmfs",
+    "spectral_locus_xy",
     "integration_wavelengths",
     "resampling_matrix",
     "tristimulus_weights",
@@ -81,6 +82,22 @@ def get_cmfs(observer: str = "1931", wavelengths: np.ndarray | None = None) -> n
     """
     wavelengths = INTEGRATION_WAVELENGTHS if wavelengths is None else np.asarray(wavelengths)
     return _cmfs_cached(observer_name(observer), tuple(float(w) for w in wavelengths))
+
+
+def spectral_locus_xy(observer: str = "1931") -> np.ndarray:
+    """The spectral locus: xy chromaticity of each 1 nm monochromatic stimulus, 360-830 nm.
+
+    Wavelengths where the observer sees (almost) nothing are left out.
+
+    Examples
+    --------
+    >>> spectral_locus_xy()[[0, -1]].round(4)
+    array([[ 0.1756,  0.0053],
+           [ 0.7347,  0.2653]])
+    """
+    cmfs = get_cmfs(observer)
+    cmfs = cmfs[cmfs.sum(axis=1) > 1e-6]
+    return cmfs[:, :2] / cmfs.sum(axis=1, keepdims=True)
 
 
 def integration_wavelengths(*input_wavelengths: np.ndarray) -> np.ndarray:

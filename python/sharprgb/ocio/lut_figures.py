@@ -53,24 +53,12 @@ class ErrorMap:
         return float(np.nanquantile(self.error, 0.99))
 
 
-def _xy_to_uv(xy: np.ndarray) -> np.ndarray:
-    x, y = xy[..., 0], xy[..., 1]
-    d = -2 * x + 12 * y + 3
-    return np.stack([4 * x / d, 9 * y / d], -1)
-
-
-def _uv_to_xy(uv: np.ndarray) -> np.ndarray:
-    u, v = uv[..., 0], uv[..., 1]
-    d = 6 * u - 16 * v + 12
-    return np.stack([9 * u / d, 4 * v / d], -1)
-
-
 def _locus_uv() -> np.ndarray:
-    from sharprgb.colorimetry import get_cmfs
+    import colour
 
-    cmfs = get_cmfs("1931")
-    cmfs = cmfs[cmfs.sum(axis=1) > 1e-6]
-    uv = _xy_to_uv(cmfs[:, :2] / cmfs.sum(axis=1, keepdims=True))
+    from sharprgb.colorimetry import spectral_locus_xy
+
+    uv = colour.xy_to_Luv_uv(spectral_locus_xy("1931"))
     return np.vstack([uv, uv[:1]])
 
 
@@ -102,6 +90,7 @@ def lut_error_map(
     >>> bool(np.nanmax(found.error) < 1e-5)  # the exact CLF
     True
     """
+    import colour
     import PyOpenColorIO as ocio
     from matplotlib.path import Path as Polygon
 
@@ -114,7 +103,7 @@ def lut_error_map(
     v = np.linspace(0.0, 0.6, size)
     uv = np.stack(np.meshgrid(u, v, indexing="xy"), -1).reshape(-1, 2)
     inside = Polygon(locus).contains_points(uv)
-    xy = _uv_to_xy(uv[inside])
+    xy = colour.Luv_uv_to_xy(uv[inside])
     XYZ = np.stack([xy[:, 0] / xy[:, 1], np.ones(len(xy)), (1 - xy.sum(1)) / xy[:, 1]], -1)
     sharp = np.ascontiguousarray(
         (luminance * XYZ) @ COLOR_SPACES["sharp"].matrix_from_XYZ_D65.T, dtype=np.float32)
@@ -131,6 +120,7 @@ def lut_error_map(
 
 def write_lut_figure(path: str | Path, luts: str | Path = "luts", size: int = 200) -> Path:
     """Draw the Sharp Log ``.cube`` and the matrix-first ``.clf`` error maps; return ``path``."""
+    import colour
     import matplotlib
 
     matplotlib.use("Agg")
@@ -143,7 +133,7 @@ def write_lut_figure(path: str | Path, luts: str | Path = "luts", size: int = 20
 
     config = build_config()
     stem = Path(luts) / lut_stem(DISPLAY, VIEW)
-    srgb = _xy_to_uv(np.asarray(COLOR_SPACES["srgb"].primaries))
+    srgb = colour.xy_to_Luv_uv(np.asarray(COLOR_SPACES["srgb"].primaries))
     srgb = np.vstack([srgb, srgb[:1]])
     # Matplotlib's defaults, whatever another figure of this process set (a stable picture).
     with plt.style.context("default"):

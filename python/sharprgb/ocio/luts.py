@@ -300,23 +300,6 @@ def bake_display_view(
     return texts
 
 
-def _spi1d_shaper(config: ocio.Config) -> str:
-    low, high = shaper_range(config)
-    ramp = np.linspace(low, high, SHAPER_SIZE)
-    encoded = _apply(_cpu(config, d.SCENE_LINEAR, d.SHARP_LOG), np.repeat(ramp[:, None], 3, 1))
-    lines = [
-        "Version 1",
-        f"From {low:.9g} {high:.9g}",
-        f"Length {SHAPER_SIZE}",
-        "Components 1",
-        "{",
-        *(f"    {value:.7f}" for value in encoded[:, 0]),
-        "}",
-        "",
-    ]
-    return "\n".join(lines)
-
-
 def matrix_and_curve(
     processor: ocio.Processor,
 ) -> tuple[ocio.MatrixTransform, ocio.GroupTransform] | None:
@@ -433,10 +416,7 @@ def _aces_chain(
     matrix = _matrix_between(config, d.SCENE_LINEAR, ACESCG)
     shaper = acescg_log()
     to_nodes = ocio.GroupTransform([
-        ocio.LogCameraTransform(shaper.getLinSideBreakValue(), shaper.getBase(),
-                                shaper.getLogSideSlopeValue(), shaper.getLogSideOffsetValue(),
-                                direction=ocio.TRANSFORM_DIR_INVERSE),
-        ocio.MatrixTransform(matrix.getMatrix(), direction=ocio.TRANSFORM_DIR_INVERSE),
+        ocio.GroupTransform([matrix, shaper], direction=ocio.TRANSFORM_DIR_INVERSE),
         ocio.DisplayViewTransform(d.SCENE_LINEAR, display, view),
     ])
     axis = np.linspace(0.0, 1.0, cube_size)
@@ -451,11 +431,10 @@ def _aces_chain(
     return matrix, _spi3d(display_linear, cube_size), clf
 
 
-def _spi1d_of(transform: ocio.Transform, low: float, high: float, size: int) -> str:
-    """A one-component .spi1d of ``transform`` on ``size`` points uniform over [low, high]."""
+def _spi1d_of(cpu: ocio.CPUProcessor, low: float, high: float, size: int) -> str:
+    """A one-component .spi1d of ``cpu`` on ``size`` points uniform over [low, high]."""
     ramp = np.linspace(low, high, size)
-    encoded = _apply(ocio.Config.CreateRaw().getProcessor(transform).getDefaultCPUProcessor(),
-                     np.repeat(ramp[:, None], 3, 1))
+    encoded = _apply(cpu, np.repeat(ramp[:, None], 3, 1))
     lines = ["Version 1", f"From {low:.9g} {high:.9g}", f"Length {size}", "Components 1", "{",
              *(f"    {value:.7f}" for value in encoded[:, 0]), "}", ""]
     return "\n".join(lines)
@@ -540,7 +519,8 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
                                  "matrix + 1D", d.SCENE_LINEAR, label, display.name, view,
                                  chain=(f"{stem}.spimtx", DISPLAY_SHAPER)))
     to_log = config.getProcessor(d.SCENE_LINEAR, d.SHARP_LOG)
-    texts.append(LutText("sharp_log.spi1d", _spi1d_shaper(config), "shaper", d.SCENE_LINEAR,
+    sharp_log = _spi1d_of(to_log.getDefaultCPUProcessor(), *shaper_range(config), SHAPER_SIZE)
+    texts.append(LutText("sharp_log.spi1d", sharp_log, "shaper", d.SCENE_LINEAR,
                          d.SHARP_LOG))
     texts.append(LutText("sharp_log.clf", _exact_clf(config, to_log), "exact", d.SCENE_LINEAR,
                          d.SHARP_LOG))
@@ -549,7 +529,8 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
     texts.append(LutText(DISPLAY_SHAPER, shaper_text, "shaper", DISPLAY_LINEAR, DISPLAY_SHAPED,
                          reference=exponent))
     top = 2.0**ACES_SHAPER_MAX_STOPS
-    texts.append(LutText(ACES_SHAPER, _spi1d_of(acescg_log(), 0.0, top, SHAPER_SIZE), "shaper",
+    aces_cpu = ocio.Config.CreateRaw().getProcessor(acescg_log()).getDefaultCPUProcessor()
+    texts.append(LutText(ACES_SHAPER, _spi1d_of(aces_cpu, 0.0, top, SHAPER_SIZE), "shaper",
                          ACESCG, ACESCG_LOG, reference=acescg_log(), domain=(0.0, top)))
     for adaptation in standard_adaptations():
         stem = f"{adaptation.slug}_to_d65"

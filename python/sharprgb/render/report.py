@@ -473,14 +473,11 @@ def _gamut_plot(plt, path: Path) -> None:
     """The paper's Figure 1: sRGB and Sharp primaries on the CIE 1976 u′v′ diagram."""
     import colour
 
-    from sharprgb.colorimetry import get_cmfs
+    from sharprgb.colorimetry import spectral_locus_xy
     from sharprgb.datasets import load_materials
     from sharprgb.prefilter import Prefilter
 
-    cmfs = get_cmfs("1931")
-    cmfs = cmfs[cmfs.sum(axis=1) > 1e-6]
-    xy = cmfs[:, :2] / cmfs.sum(axis=1, keepdims=True)
-    locus = colour.xy_to_Luv_uv(xy)
+    locus = colour.xy_to_Luv_uv(spectral_locus_xy("1931"))
     figure, axis = plt.subplots(figsize=(5.2, 4.8), constrained_layout=True)
     axis.plot(*np.vstack([locus, locus[:1]]).T, color="black", lw=1, label="spectral locus")
     styles = {"srgb": ("tab:blue", "-"), "sharp": ("tab:red", "-"),
