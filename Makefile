@@ -6,7 +6,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.sharprgb-installed
-DEBIAN_PACKAGES := python3-venv libegl1 libgl1 libgl1-mesa-dri
+DEBIAN_PACKAGES := python3-venv libegl1 libgl1 libgl1-mesa-dri libllvm19
 OUT := out
 export PYOPENGL_PLATFORM := egl
 
@@ -14,10 +14,14 @@ export PYOPENGL_PLATFORM := egl
 
 demo: setup
 	$(BIN)/sharprgb validate --out $(OUT)/validation
+	$(BIN)/sharprgb validate --backend mitsuba --resolution 64 --quality preview \
+	    --out $(OUT)/validation-gi
+	@echo "path-traced table at preview quality: $(OUT)/validation-gi/table.md; final quality:"
+	@echo "  $(BIN)/sharprgb validate --backend mitsuba --resolution 128 --quality final --out $(OUT)/validation-gi-final"
 	$(BIN)/sharprgb palette --materials colorchecker --materials gold --materials silver \
 	    --materials copper --illuminant A --illuminant FL2 --illuminant D65 \
 	    --space sharp --space srgb --space acescg --format all --out-dir $(OUT)/palettes
-	@echo "results under $(OUT)/: open $(OUT)/validation/index.html"
+	@echo "results under $(OUT)/: open $(OUT)/validation/index.html and $(OUT)/validation-gi/index.html"
 
 test: setup
 	$(BIN)/ruff check python tests benchmarks
@@ -32,7 +36,10 @@ bench: setup
 	$(BIN)/python benchmarks/prefilter.py
 	$(BIN)/python benchmarks/palettes.py
 	$(BIN)/python benchmarks/convert.py
+	$(BIN)/python benchmarks/readers.py
+	$(BIN)/python benchmarks/texture.py
 	$(BIN)/python benchmarks/render.py
+	$(BIN)/python benchmarks/render_gi.py
 
 lint: setup
 	$(BIN)/ruff check python tests benchmarks

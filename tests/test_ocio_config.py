@@ -8,6 +8,7 @@ configs for interoperability.
 from __future__ import annotations
 
 import re
+import stat
 import zipfile
 from pathlib import Path
 
@@ -20,6 +21,7 @@ from sharprgb.cli import main
 from sharprgb.colorimetry import white_XYZ
 from sharprgb.errors import SharpRGBError
 from sharprgb.illuminants import get_illuminant
+from sharprgb.io_utils import FIXED_ZIP_TIME
 from sharprgb.ocio import definitions as d
 from sharprgb.ocio.adaptation import adaptation_for
 from sharprgb.ocio.config import build_config, serialize, write_configs
@@ -108,6 +110,34 @@ def test_rebuild_is_byte_identical(tmp_path: Path) -> None:
     again = {k: p.read_bytes() for k, p in write_configs(tmp_path / "config.ocio").items()}
     assert first == again
     assert {p.stat().st_mode & 0o777 for p in tmp_path.iterdir()} <= {0o644, 0o664, 0o666}
+
+
+def test_archive_extracts_readable_and_is_reproducible(tmp_path: Path) -> None:
+    """The .ocioz member is a 0644 regular file with a fixed time; fresh builds are equal."""
+    with zipfile.ZipFile(COMMITTED / "config.ocioz") as archive:
+        (info,) = archive.infolist()
+        mode = info.external_attr >> 16
+        assert info.create_system == 3 and stat.S_ISREG(mode)  # Unix mode bits, honoured
+        assert stat.S_IMODE(mode) == 0o644, oct(stat.S_IMODE(mode))
+        assert info.date_time == FIXED_ZIP_TIME
+        extracted = Path(archive.extract(info, tmp_path / "out"))
+    extracted.chmod(stat.S_IMODE(mode))  # as unzip does; Python's zipfile leaves the umask's
+    assert stat.S_IMODE(extracted.stat().st_mode) == 0o644
+    assert extracted.read_bytes() == (COMMITTED / "config.ocio").read_bytes()
+    first = write_configs(tmp_path / "a" / "config.ocio")["archive"].read_bytes()
+    second = write_configs(tmp_path / "b" / "config.ocio")["archive"].read_bytes()
+    assert first == second  # no write time inside: two fresh builds give the same bytes
+    loaded = ocio.Config.CreateFromFile(str(tmp_path / "b" / "config.ocioz"))
+    assert loaded.getColorSpace("scene_linear").getName() == "Linear Sharp RGB"
+
+
+def test_a_config_with_lut_files_is_refused_before_writing(tmp_path: Path, monkeypatch) -> None:
+    import sharprgb.ocio.config as generator
+
+    monkeypatch.setattr(generator, "serialize", lambda config: "- !<FileTransform> {}")
+    with pytest.raises(SharpRGBError, match="LUT files"):
+        write_configs(tmp_path / "config.ocio")
+    assert not any(tmp_path.iterdir())
 
 
 def test_profiles_and_twin(config: ocio.Config) -> None:
@@ -240,6 +270,26 @@ def test_curves_match_colour(config: ocio.Config) -> None:
     )
     log = apply(config, "Linear Sharp RGB", "Sharp Log", x[:, None] * np.ones(3))
     np.testing.assert_allclose(log[:, 0], expected, atol=1e-5)
+
+
+_DECODED_RANGE = re.compile(r"Code values 0 to 1 hold linear (\S+) to (\S+)\.")
+
+
+@pytest.mark.parametrize(("name", "linear", "expected"), [
+    # Sharp Log's toe is the tangent of (log2 x + 9) / 15 at 2^-7; code 1 is 2^6.
+    ("Sharp Log", "Linear Sharp RGB", (2**-7 * (1 - 2 * np.log(2)), 64.0)),
+    ("ACEScct", "ACEScg", tuple(colour.models.log_decoding_ACEScct(np.array([0.0, 1.0])))),
+])
+def test_log_descriptions_state_the_range_ocio_evaluates(config: ocio.Config, name: str,
+                                                          linear: str, expected) -> None:
+    found = _DECODED_RANGE.search(config.getColorSpace(name).getDescription())
+    assert found, config.getColorSpace(name).getDescription()
+    stated = np.array([float(found[1]), float(found[2])])
+    codes = np.array([[0.0] * 3, [1.0] * 3])
+    evaluated = apply(config, name, linear, codes)[:, 0]  # OCIO's default CPU processor
+    np.testing.assert_allclose(stated, evaluated, rtol=1e-4)  # stated to 5 digits
+    np.testing.assert_allclose(stated, expected, rtol=1e-4)
+    assert "0.0026" not in config.getColorSpace(name).getDescription()
 
 
 def test_every_space_round_trips(config: ocio.Config) -> None:

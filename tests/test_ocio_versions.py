@@ -1,7 +1,8 @@
 """The committed configs on every OCIO release on PyPI, each in its own venv.
 
 Each venv lives at ``.venv-ocio/<version>/`` (ignored by git) and is created here when
-missing: ``python -m venv`` with this interpreter, then ``pip install opencolorio==<version>``.
+missing: ``python -m venv`` with this interpreter, then ``pip install opencolorio==<version>``
+and this venv's numpy (``tests/ocio_versions/round_trips.py`` computes with it).
 A failed install fails the test.  ``tests/ocio_versions/check_config.py`` then runs inside
 it: load, ``validate()``, a processor for every color space / view / look / named transform,
 and ``ociocheck`` where the wheel ships it (2.3 on; the 2.2 wheels have no command-line tools).
@@ -15,6 +16,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
@@ -30,14 +32,14 @@ def _installed_version(python: Path) -> str | None:
     if not python.exists():
         return None
     probe = subprocess.run(
-        [str(python), "-c", "import PyOpenColorIO; print(PyOpenColorIO.__version__)"],
+        [str(python), "-c", "import numpy, PyOpenColorIO; print(PyOpenColorIO.__version__)"],
         capture_output=True, text=True, timeout=60,
     )
     return probe.stdout.strip() if probe.returncode == 0 else None
 
 
 def venv_python(version: str) -> Path:
-    """The interpreter of the venv holding ``opencolorio==version``, made if missing."""
+    """The interpreter of the venv holding ``opencolorio==version`` and numpy, made if missing."""
     venv = VENVS / version
     python = venv / "bin" / "python"
     if _installed_version(python) == version:
@@ -49,7 +51,8 @@ def venv_python(version: str) -> Path:
             pytest.fail(f"cannot create {venv}: {made.stderr.strip()[-500:]}")
     environment = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
     pip = subprocess.run(
-        [str(python), "-m", "pip", "install", "--quiet", f"opencolorio=={version}"],
+        [str(python), "-m", "pip", "install", "--quiet", f"opencolorio=={version}",
+         f"numpy=={numpy.__version__}"],
         capture_output=True, text=True, timeout=900, env=environment,
     )
     if pip.returncode != 0:

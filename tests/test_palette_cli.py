@@ -107,13 +107,14 @@ def test_demo_batch_writes_every_format(tmp_path, capsys):
     ]
     assert main(argv) == 0
     names = sorted(p.name for p in out.iterdir())
-    assert len(names) == 3 * 11 + 1 and "metamerism.csv" in names
+    assert len(names) == 3 * 12 + 1 and "metamerism.csv" in names
     for light in ("A", "FL2", "D65"):
         for ending in (
             ".csv",
             ".json",
             ".mtlx",
             ".usda",
+            ".cxf",
             ".ase",
             ".gpl",
             ".kpl",
@@ -128,7 +129,7 @@ def test_demo_batch_writes_every_format(tmp_path, capsys):
     assert [r["illuminant"] for r in summary] == ["A", "FL2", "D65"]
     assert float(summary[1]["max_delta_e2000"]) > float(summary[2]["max_delta_e2000"])
     printed = capsys.readouterr().out
-    assert "FL2" in printed and "wrote 34 files" in printed
+    assert "FL2" in printed and "wrote 37 files" in printed
 
 
 def test_secondary_light_rows(tmp_path):

@@ -484,12 +484,14 @@ def test_chart_background_and_greys_are_neutral_in_every_space(tmp_path, space):
 
 
 def test_doc_figures_are_the_tools_own_current_output(tmp_path):
-    from sharprgb.palette.figures import DOC_FIGURES, write_doc_figures
+    from sharprgb.palette.figures import DOC_FIGURES, INCONSTANCY_FIGURE, write_doc_figures
 
     committed = Path(__file__).resolve().parents[1] / "docs" / "images" / "palettes"
-    for path in write_doc_figures(tmp_path):
+    written = write_doc_figures(tmp_path)
+    for path in written:
         _, fresh = _read_image(path)
         _, shown = _read_image(committed / path.name)
         # Regenerate with `python -m sharprgb.palette.figures` when this fails.
         assert np.array_equal(fresh, shown), path.name
     assert len(DOC_FIGURES) == 3
+    assert [p.name for p in written][-1] == INCONSTANCY_FIGURE

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from sharprgb.errors import InputError
+from sharprgb.errors import InputError, SharpRGBWarning
 from sharprgb.readers import read_illuminant_spectrum, read_spectra
 from sharprgb.spectra import check_reflectances
 
@@ -195,11 +195,15 @@ def test_argyll_spotread_sp_rounded_field_names_use_the_keyword_grid():
 
 
 @needs_shared
-def test_oceanoptics_scope_negative_counts_are_refused_with_their_line():
-    with pytest.raises(InputError) as error:
-        read_illuminant_spectrum(CORPUS / "oceanoptics_spectrasuite_pos1-20x.scope")
-    assert error.value.line == 77 and error.value.field == "value"
-    assert "must not be negative" in error.value.message
+def test_oceanoptics_scope_dark_noise_and_far_samples_are_accepted():
+    # Issue 14: -0.0093 dark noise (1.8 % of the 0.527 peak) within 360-830 nm is set to 0 with
+    # one warning; the -0.077 at 201.6 nm (line 77) lies outside the range and is dropped.
+    with pytest.warns(SharpRGBWarning, match=r"61 negative values .* set to 0"):
+        light = read_illuminant_spectrum(CORPUS / "oceanoptics_spectrasuite_pos1-20x.scope")
+    assert light.wavelengths[0] < 360 <= light.wavelengths[1]
+    assert light.wavelengths[-2] <= 830 < light.wavelengths[-1]
+    assert light.values.min() == 0 and light.values.max() == pytest.approx(0.52702)
+    assert any("samples outside 360-830 nm ignored" in note for note in light.notes)
 
 
 # --- synthetic fixtures (closed forms in tests/data/PROVENANCE.md) -----------------------------
@@ -447,9 +451,9 @@ def test_illuminant_csv_and_its_errors(tmp_path):
     assert lamp.values.tolist() == [[5.0, 250.0]] and lamp.names == ("power",)
     cases = [
         ("two.csv", "nm,a,b\n380,1,2\n780,1,2\n", 1, None, "expected one spectrum, found 2"),
-        ("zero.csv", "nm,p\n380,0\n780,0\n", 1, "p", "zero at every wavelength"),
-        ("negative.csv", "nm,p\n380,1\n550,-1e-3\n780,1\n", 3, "p",
-         'spectrum "p" at 550 nm is -0.001: power must not be negative'),
+        ("zero.csv", "nm,p\n380,0\n780,0\n", 1, "p", "no power in 360-830 nm"),
+        ("negative.csv", "nm,p\n380,1\n550,-0.2\n780,1\n", 3, "p",
+         'spectrum "p" at 550 nm is -0.2, more negative than dark noise'),
         ("inf.csv", "nm,p\n380,1\n550,inf\n780,1\n", 3, "p", "is not a number"),
         ("narrow.csv", "nm,p\n420,1\n780,1\n", 2, "nm", "do not cover"),
     ]

@@ -170,3 +170,95 @@ def test_files_relative_to_the_scene(tmp_path):
     path.write_text(text.replace("position = [0.0, 1.5, 1.45]", "position = [0.0, 0.2, -0.8]"))
     with pytest.raises(InputError, match='inside mesh "block"'):
         load_scene(path)
+
+
+def test_horizontal_field_of_view(tmp_path):
+    import math
+
+    from sharprgb.render.geometry import camera_rays
+
+    path = variant(tmp_path, "fov = 70.0\naspect = 1.0", 'fov = 70.0\nfov_axis = "x"\naspect = 2.0')
+    scene = load_scene(path)
+    assert scene.camera.fov_axis == "x"
+    expected = 2 * math.degrees(math.atan(math.tan(math.radians(35.0)) / 2.0))
+    assert scene.camera.fov_y == pytest.approx(expected, rel=1e-12)
+    # The outermost pixel-centre rays of a row span the horizontal field of view.
+    _, directions = camera_rays(scene, 200, 100)
+    row = directions[50 * 200: 51 * 200]
+    angle = math.degrees(math.acos(np.clip(row[0] @ row[-1], -1, 1)))
+    half_pixel = 2 * math.degrees(math.atan(math.tan(math.radians(35.0)) / 200))
+    assert angle == pytest.approx(70.0 - half_pixel, abs=0.5)
+
+
+AREA = '''[[lights]]
+name = "tungsten"
+spectrum = "A"
+position = [-0.9, 2.4, 0.5]
+lumens = 1000.0'''
+
+
+@pytest.mark.parametrize(("new", "message", "field"), [
+    (AREA.replace('spectrum = "A"', 'shape = "disk"\nspectrum = "A"'), "shape must be",
+     "lights[0] (tungsten).shape"),
+    (AREA.replace('lumens', 'shape = "rectangle"\nnormal = [0.0, -1.0, 0.0]\nlumens'),
+     "expected 2 finite numbers", "lights[0] (tungsten).size"),
+    (AREA.replace('lumens', 'shape = "rectangle"\nsize = [0.5, -1.0]\nnormal = [0.0, -1.0, 0.0]'
+                  '\nlumens'), "must be positive", "lights[0] (tungsten).size"),
+    (AREA.replace('lumens', 'shape = "rectangle"\nsize = [0.5, 0.5]\nnormal = [0.0, 0.0, 0.0]'
+                  '\nlumens'), "must not be zero", "lights[0] (tungsten).normal"),
+    (AREA.replace('lumens', 'size = [0.5, 0.5]\nlumens'), "rectangle", "lights[0] (tungsten).size"),
+])
+def test_area_light_mistakes(tmp_path, new, message, field):
+    with pytest.raises(InputError) as raised:
+        load_scene(variant(tmp_path, AREA, new))
+    assert message in raised.value.message and raised.value.field == field
+
+
+def test_area_light_frame_spans_its_rectangle():
+    scene = load_scene("ward2002-area")
+    light = scene.lights[0]
+    frame = light.frame()
+    corners = np.array([[-1, -1, 0, 1], [1, -1, 0, 1], [1, 1, 0, 1], [-1, 1, 0, 1]]) @ frame.T
+    edges = np.linalg.norm(np.diff(corners[:, :3], axis=0, append=corners[:1, :3]), axis=1)
+    np.testing.assert_allclose(edges, 0.5, rtol=1e-12)
+    np.testing.assert_allclose(frame[:3, 2], light.normal, atol=1e-15)
+    # x × y is the emitting normal (one-sided rectangle).
+    np.testing.assert_allclose(np.cross(frame[:3, 0], frame[:3, 1]) / 0.0625, light.normal,
+                               atol=1e-12)
+    assert light.area == pytest.approx(0.25)
+
+
+def test_scene_files_that_are_not_utf8_text(tmp_path):
+    latin1 = tmp_path / "latin1.toml"
+    latin1.write_bytes(WARD.read_bytes().replace(b"# The test scene", b"# Sc\xe8ne de test", 1))
+    with pytest.raises(InputError) as raised:
+        load_scene(latin1)
+    assert "not UTF-8" in raised.value.message and raised.value.line == 1
+    garbage = tmp_path / "garbage.toml"
+    garbage.write_bytes(bytes(range(256)) * 8)
+    with pytest.raises(InputError, match="not a text file"):
+        load_scene(garbage)
+
+
+@pytest.mark.parametrize(("old", "new", "field"), [
+    ("aspect = 1.0", "aspect = 1e-7", "camera.aspect"),
+    ("aspect = 1.0", "aspect = 1e7", "camera.aspect"),
+    ("aspect = 1.0", "aspect = 1.0\nznear = 5000.0", "camera.znear"),
+])
+def test_absurd_camera_values(tmp_path, old, new, field):
+    with pytest.raises(InputError) as raised:
+        load_scene(variant(tmp_path, old, new))
+    assert raised.value.field == field
+
+
+def test_validate_refuses_more_pixels_than_the_machine_holds(tmp_path):
+    import subprocess
+    import sys
+
+    completed = subprocess.run(
+        [sys.executable, "-m", "sharprgb", "validate", "--resolution", "8192", "--out",
+         str(tmp_path / "out"), "--quiet"], capture_output=True, text=True, timeout=120)
+    assert completed.returncode == 2
+    lines = completed.stderr.strip().splitlines()
+    assert len(lines) == 1 and "8192x8192" in lines[0] and "limited to" in lines[0]
+    assert not (tmp_path / "out").exists()

@@ -20,7 +20,7 @@ from sharprgb.render.validate import (
 
 WARD = Path(__file__).parents[1] / "python" / "sharprgb" / "data" / "scenes" / "ward2002.toml"
 ROW_KEYS = ["lighting", "method", "dominant", "space", "de94_p50", "de94_p98", "de2000_p50",
-            "de2000_p98", "de94_max"]
+            "de2000_p98", "de94_max", "adapt_in"]
 
 
 @pytest.fixture(scope="module")
@@ -41,8 +41,9 @@ def test_rows_cover_table_1(result):
         ("fluorescent", "naive", None), ("fluorescent", "prefiltered", "FL2"),
         ("tungsten", "naive", None), ("tungsten", "prefiltered", "A"),
         ("both", "naive", None), ("both", "prefiltered", "A"), ("both", "prefiltered", "FL2"),
+        ("both", "groups", None),
     ]
-    assert len(result.rows) == 7 * len(DEFAULT_SPACES)
+    assert len(result.rows) == 8 * len(DEFAULT_SPACES)
     document = result.to_json()
     assert list(document["rows"][0]) == ROW_KEYS
     assert {"scene", "resolution", "bands", "rows", "exactness"} <= set(document)
@@ -54,14 +55,17 @@ def test_prefiltering_is_exact_where_the_theory_says(result):
     assert exactness["worst_de94"] < EXACTNESS_THRESHOLD
     cases = exactness["cases"]
     assert {(c["lighting"], c["dominant"]) for c in cases} == {
-        ("fluorescent", "FL2"), ("tungsten", "A"), ("both", "A"), ("both", "FL2")
+        ("fluorescent", "FL2"), ("tungsten", "A"), ("both", "A"), ("both", "FL2"),
+        ("both", "combined"),
     }
     for case in cases:
         exact = case["expected_exact"]
         assert exact["pixels"] > 0 and exact["de94_max"] < EXACTNESS_THRESHOLD, case
         # Gold is reported separately and is not exact in RGB.
         assert case["gold"]["pixels"] > 0 and case["gold"]["de94_max"] > 0.1
-        if case["lighting"] == "both":
+        if case["method"] == "groups":
+            assert case["other_light"]["pixels"] == 0  # every lamp is its own pass's dominant
+        elif case["lighting"] == "both":
             assert case["other_light"]["pixels"] > 0
             assert case["other_light"]["de94_max"] > 0.1
         else:
@@ -102,6 +106,7 @@ def test_naive_white_with_both_lights_is_the_lumen_weighted_mix(scene):
     assert [c.key for c in cases] == [
         "fluorescent_naive", "fluorescent_prefiltered", "tungsten_naive",
         "tungsten_prefiltered", "both_naive", "both_prefiltered_A", "both_prefiltered_FL2",
+        "both_groups",
     ]
 
 
@@ -110,3 +115,18 @@ def test_bad_space_is_refused(scene):
         run_validation(scene, resolution=8, spaces=["sharp-e"])
     with pytest.raises(SharpRGBError):
         run_validation(scene, resolution=8, spaces=["prophoto"])
+
+
+def test_light_groups_make_both_lights_exact(result):
+    # Per-illuminant light groups: every non-gold pixel exact with both lamps on (issue 15),
+    # where one dominant illuminant leaves the other lamp's pixels wrong.
+    groups = [c for c in result.exactness["cases"] if c["method"] == "groups"]
+    assert len(groups) == len(DEFAULT_SPACES)
+    for case in groups:
+        assert case["expected_exact"]["pixels"] > 0.9 * (64 * 64 - result.geometry["gold_pixels"])
+        assert case["expected_exact"]["de94_max"] < EXACTNESS_THRESHOLD
+    for space in DEFAULT_SPACES:
+        grouped = result.row("both", "groups", None, space)
+        best_single = min(result.row("both", "prefiltered", d, space).de94_p98
+                          for d in ("A", "FL2"))
+        assert grouped.de94_p98 < best_single, space

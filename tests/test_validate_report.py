@@ -97,13 +97,13 @@ def test_every_output_is_written(report):
     out, result, paths = report
     document = json.loads((out / "results.json").read_text())
     assert document["scene"] == "ward2002" and document["bands"] == 69
-    assert len(document["rows"]) == 35
+    assert len(document["rows"]) == 40
     for name in ("table", "html", "chart", "gamut", "de94_both", "de2000_tungsten"):
         assert paths[name].is_file() and paths[name].stat().st_size > 1000, name
     images = sorted(p.name for p in (out / "images").iterdir())
-    # 35 renders and 5 references (naive both: combined white; both: A and FL2 whites).
-    assert len([n for n in images if n.endswith(".exr")]) == 40
-    assert len([n for n in images if n.endswith(".png")]) == 40
+    # 40 renders and 5 references (naive and groups both: combined white; both: A and FL2).
+    assert len([n for n in images if n.endswith(".exr")]) == 45
+    assert len([n for n in images if n.endswith(".png")]) == 45
     assert "reference_both_combined-white.exr" in images
     assert not [n for n in images if n.startswith(".")]
     table = (out / "table.md").read_text()
@@ -169,7 +169,7 @@ def test_cli_runs_and_reports_user_errors(tmp_path, scene, capsys):
                        "--spaces", "sharp,srgb", "--out", str(out), "--ocio", str(config),
                        "--quiet"])
     assert status == 0
-    assert len(json.loads((out / "results.json").read_text())["rows"]) == 14
+    assert len(json.loads((out / "results.json").read_text())["rows"]) == 16
     capsys.readouterr()
     bad = tmp_path / "bad.toml"
     bad.write_text(scene.read_text().replace("lumens = 1000.0", "lumens = 0", 1))

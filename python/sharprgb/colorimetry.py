@@ -22,9 +22,11 @@ from functools import lru_cache
 import colour
 import numpy as np
 from colour.algebra import CubicSplineInterpolator, SpragueInterpolator
+from scipy import sparse
 
-from sharprgb.errors import UnknownNameError, closest_names
+from sharprgb.errors import SharpRGBError, UnknownNameError, closest_names
 from sharprgb.illuminants import Illuminant, get_illuminant
+from sharprgb.resampling import sparse_resampling_matrix
 from sharprgb.spaces import xy_to_XYZ
 
 __all__ = [
@@ -44,6 +46,9 @@ __all__ = [
 
 #: The default integration grid: 1 nm over the observers' range.
 INTEGRATION_WAVELENGTHS = np.arange(360.0, 831.0, 1.0)
+
+#: Source bands above which resampling operators are sparse (a 10⁶-row file stays small).
+SPARSE_FROM_BANDS = 600
 
 #: Observer short names → colour-science names.
 OBSERVERS = {
@@ -122,7 +127,12 @@ def _resampling_cached(
     src = np.array(source)
     dst = np.array(target)
     if src.shape == dst.shape and np.array_equal(src, dst):
-        return np.eye(src.size)
+        return sparse.eye_array(src.size, format="csr") if src.size > SPARSE_FROM_BANDS \
+            else np.eye(src.size)
+    if src.size > SPARSE_FROM_BANDS:  # the dense build costs O(bands²): probe instead
+        kind = "linear" if method == "linear" else (
+            "sprague" if src.size >= 6 and _is_uniform(src) else "cubic")
+        return sparse_resampling_matrix(src, dst, kind)
     inside = (dst >= src[0]) & (dst <= src[-1])
     matrix = np.zeros((dst.size, src.size))
     if method == "linear":
@@ -159,8 +169,10 @@ def resampling_matrix(source: np.ndarray, target: np.ndarray, method: str = "smo
 
     Returns
     -------
-    ndarray
-        Shape (len(target), len(source)); ``values_target = matrix @ values_source``.
+    ndarray or scipy.sparse.csr_array
+        Shape (len(target), len(source)); ``values_target = matrix @ values_source``.  Above
+        :data:`SPARSE_FROM_BANDS` source bands the same operator comes as a sparse array, built
+        in linear time (:func:`sharprgb.resampling.sparse_resampling_matrix`).
 
     Examples
     --------
@@ -192,7 +204,11 @@ def _weights_cached(
     power = illuminant_on_grid(illuminant, grid)
     step = float(grid[1] - grid[0])
     weights_grid = power[:, None] * cmfs * step
-    weights_grid /= weights_grid[:, 1].sum()
+    luminance = weights_grid[:, 1].sum()
+    if not np.isfinite(luminance) or luminance <= 0:
+        raise SharpRGBError(f'illuminant "{illuminant.name}" ({illuminant.description}) has no '
+                            "power the eye sees: Y = 0 over 360-830 nm")
+    weights_grid /= luminance
     weights = resampling_matrix(wavelengths, grid).T @ weights_grid
     weights.setflags(write=False)
     return weights
@@ -226,6 +242,10 @@ def tristimulus_weights(
 def white_XYZ(illuminant: str | Illuminant, observer: str = "1931") -> np.ndarray:
     """XYZ of the perfect reflector under ``illuminant`` (Y = 1), integrated spectrally."""
     illuminant = get_illuminant(illuminant)
+    if illuminant.wavelengths.size > SPARSE_FROM_BANDS:
+        # The reflector is 1 everywhere, on any grid: two samples spare resampling 10⁶ bands.
+        ends = np.array([INTEGRATION_WAVELENGTHS[0], INTEGRATION_WAVELENGTHS[-1]])
+        return np.ones(2) @ tristimulus_weights(illuminant, ends, observer)
     return np.ones(illuminant.wavelengths.size) @ tristimulus_weights(
         illuminant, illuminant.wavelengths, observer
     )

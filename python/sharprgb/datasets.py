@@ -64,7 +64,7 @@ def _mgf() -> SpectralSet:
     )
 
 
-def load_materials(name: str | Path) -> SpectralSet:
+def load_materials(name: str | Path, condition: str | None = None) -> SpectralSet:
     """Reflectances of a shipped dataset or a measurement file.
 
     Parameters
@@ -72,7 +72,12 @@ def load_materials(name: str | Path) -> SpectralSet:
     name
         ``colorchecker`` (ColorChecker N Ohta, the default), ``babelcolor`` (BabelColor
         Average), ``iso17321`` (ISO 17321-1), ``mgf`` (the five measured materials of the MGF
-        specification), or the path of a CSV, CGATS.17, X-Rite ColorPort or ArgyllCMS file.
+        specification), or the path of a CSV, CGATS.17, X-Rite ColorPort, ArgyllCMS or CxF3
+        file.
+    condition
+        CxF3 files only: the measurement condition (``M0``-``M3`` or a ``ColorSpecification``
+        Id) to read when the file holds several.  Objects with only CIELab / sRGB values are
+        left out (with a note); ``sharprgb palette`` upsamples them.
 
     Examples
     --------
@@ -91,5 +96,5 @@ def load_materials(name: str | Path) -> SpectralSet:
     if path.suffix or path.exists():
         from sharprgb.readers import read_spectra
 
-        return check_reflectances(read_spectra(path))
+        return check_reflectances(read_spectra(path, condition))
     raise UnknownNameError("material set", text, closest_names(text, dataset_names()))

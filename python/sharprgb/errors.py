@@ -4,7 +4,37 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["SharpRGBError", "InputError", "UnknownNameError"]
+__all__ = ["SharpRGBError", "InputError", "UnknownNameError", "SharpRGBWarning", "one_line"]
+
+#: The longest message :func:`one_line` lets through; longer ones keep their start and end.
+MAX_MESSAGE_CHARS = 600
+#: The longest file name an :class:`InputError` prints in full.
+MAX_PATH_CHARS = 200
+
+
+class SharpRGBWarning(UserWarning):
+    """Something sharprgb changed in a user's data (clipped noise, dropped samples): one line."""
+
+
+def one_line(text: str, limit: int = MAX_MESSAGE_CHARS) -> str:
+    """``text`` as one printable line: line breaks and tabs become spaces, other control bytes
+    ``\\xNN`` escapes, runs of spaces one, and the middle of an over-long text an ellipsis.
+
+    Examples
+    --------
+    >>> one_line("cannot write a.exr:\\n  bad header\\x00\\r\\n")
+    'cannot write a.exr: bad header\\\\x00'
+    """
+    cleaned = "".join(
+        " " if c in "\r\n\t\v\f\x85\u2028\u2029"
+        else (f"\\x{ord(c):02x}" if (ord(c) < 32 or 0x7F <= ord(c) < 0xA0) else c)
+        for c in str(text)
+    )
+    cleaned = " ".join(cleaned.split())
+    if len(cleaned) > limit:
+        half = (limit - 1) // 2
+        cleaned = f"{cleaned[:half]}…{cleaned[-half:]}"
+    return cleaned
 
 
 class SharpRGBError(Exception):
@@ -46,7 +76,7 @@ class InputError(SharpRGBError):
         super().__init__(str(self))
 
     def __str__(self) -> str:
-        where = self.path or "<input>"
+        where = one_line(self.path or "<input>", MAX_PATH_CHARS)
         if self.line is not None:
             where += f":{self.line}"
         what = f'field "{self.field}": ' if self.field is not None else ""

@@ -1,4 +1,4 @@
-"""Writing files so that nothing half-written is ever left behind."""
+"""Writing files so that nothing half-written is ever left behind and reruns give equal bytes."""
 
 from __future__ import annotations
 
@@ -9,9 +9,14 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
+from sharprgb import interrupts
 from sharprgb.errors import SharpRGBError
 
-__all__ = ["atomic_write", "atomic_path", "ensure_writable_dir"]
+__all__ = ["atomic_write", "atomic_path", "ensure_writable_dir", "without_write_time",
+           "FIXED_ZIP_TIME"]
+
+#: The time stamped on every zip entry (the earliest a zip can hold): reruns are byte-identical.
+FIXED_ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
 
 def ensure_writable_dir(folder: str | Path) -> Path:
@@ -23,6 +28,14 @@ def ensure_writable_dir(folder: str | Path) -> Path:
         raise SharpRGBError(f"cannot create output folder {folder}: {error.strerror}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise SharpRGBError(f"output folder {folder} is not writable")
+    try:  # root passes os.access everywhere; /proc and /sys still refuse new files
+        handle, probe = tempfile.mkstemp(prefix=".sharprgb-probe.", dir=folder)
+    except OSError as error:
+        raise SharpRGBError(
+            f"output folder {folder} is not writable: {error.strerror or error}"
+        ) from None
+    os.close(handle)
+    os.unlink(probe)
     return folder
 
 
@@ -40,22 +53,32 @@ def atomic_path(path: str | Path, suffix: str | None = None) -> Iterator[Path]:
     defaults to the target's own, since some writers choose the format from it.
     """
     path = Path(path)
+    if path.is_dir():
+        raise SharpRGBError(f"cannot write {path}: it is a folder; give a file name")
     ensure_writable_dir(path.parent if str(path.parent) else Path("."))
-    handle, temp = tempfile.mkstemp(
-        prefix=f".{path.stem}.",
-        suffix=suffix if suffix is not None else path.suffix,
-        dir=path.parent,
-    )
+    try:
+        handle, temp = tempfile.mkstemp(
+            prefix=f".{path.stem}.",
+            suffix=suffix if suffix is not None else path.suffix,
+            dir=path.parent,
+        )
+    except OSError as error:
+        raise SharpRGBError(f"cannot write {path}: {error.strerror or error}") from None
     os.close(handle)
     temp_path = Path(temp)
     try:
         yield temp_path
+        interrupts.check()  # Ctrl-C swallowed by a native writer: commit nothing
         # mkstemp creates 0600; give the result the permissions a plain open() would.
         os.chmod(temp_path, 0o666 & ~_current_umask())
-        os.replace(temp_path, path)
+        try:
+            os.replace(temp_path, path)
+        except OSError as error:
+            raise SharpRGBError(f"cannot write {path}: {error.strerror or error}") from None
     finally:
-        if temp_path.exists():
-            temp_path.unlink()
+        with contextlib.suppress(OSError):
+            if temp_path.exists():
+                temp_path.unlink()
 
 
 @contextlib.contextmanager
@@ -75,3 +98,13 @@ def atomic_write(path: str | Path, mode: str = "w", encoding: str | None = "utf-
         kwargs = {} if "b" in mode else {"encoding": encoding, "newline": ""}
         with open(temp, mode, **kwargs) as handle:
             yield handle
+
+
+def without_write_time(spec) -> None:
+    """Keep OpenImageIO from stamping the write time into an image (``DateTime``).
+
+    ``spec`` is an ``OpenImageIO.ImageSpec``; a ``DateTime`` it already carries (copied from an
+    input image) is kept, since it belongs to the picture, not to this run.
+    """
+    if not spec.getattribute("DateTime"):
+        spec.attribute("DateTime", "")  # empty: the EXR writer then writes none

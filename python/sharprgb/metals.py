@@ -7,6 +7,7 @@ Photonics 2, 326 (2015) (``gold-mcpeak`` ...), both via the refractiveindex.info
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -52,6 +53,8 @@ class Metal:
         Real and imaginary parts of the refractive index at ``wavelengths``.
     source
         The provenance line of the table.
+    path
+        The file it was read from (what error messages name).
     """
 
     name: str
@@ -59,13 +62,14 @@ class Metal:
     n: np.ndarray
     k: np.ndarray
     source: str
+    path: str = ""
 
     def nk_at(self, wavelengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """n and k at ``wavelengths`` (cubic spline through the table; must lie inside it)."""
         wavelengths = np.asarray(wavelengths, dtype=np.float64)
         if wavelengths.min() < self.wavelengths[0] or wavelengths.max() > self.wavelengths[-1]:
             raise InputError(
-                self.source,
+                self.path or self.name,
                 f"{self.name} n,k table covers {self.wavelengths[0]:g}-{self.wavelengths[-1]:g}"
                 f" nm, not {wavelengths.min():g}-{wavelengths.max():g} nm",
             )
@@ -86,40 +90,78 @@ class Metal:
         return fresnel_conductor(n, k, cos_theta)
 
 
+#: Largest |n| or |k| accepted: metals and dielectrics stay far below it from UV to near IR.
+MAX_INDEX = 1000.0
+
+
+def _nk_text(path) -> str:
+    """The text of an n,k table: UTF-8 (a BOM is dropped), else Latin-1 (old exports)."""
+    try:
+        data = path.read_bytes() if hasattr(path, "read_bytes") else open(path, "rb").read()
+    except OSError as error:
+        raise InputError(path, f"cannot read the file: {error.strerror or error}") from None
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")
+
+
 def read_nk_csv(path, name: str) -> Metal:
-    """Read a ``wavelength_nm,n,k`` table whose optional first ``#`` line is its source."""
-    text = path.read_text(encoding="utf-8") if hasattr(path, "read_text") else open(path).read()
-    lines = text.splitlines()
+    """Read a ``wavelength_nm,n,k`` table whose optional first ``#`` line is its source.
+
+    The text may be UTF-8 (with or without a byte-order mark) or Latin-1.  Every value must be
+    finite; wavelengths positive and strictly increasing, ``n`` and ``k`` at most
+    :data:`MAX_INDEX` in magnitude, ``k`` not negative.
+
+    Raises
+    ------
+    InputError
+        Naming the file, line and column of the first bad value.
+    """
+    lines = _nk_text(path).splitlines()
     source = lines[0].lstrip("# ").strip() if lines and lines[0].startswith("#") else str(path)
-    rows = []
+    rows, numbers = [], []
     header_seen = False
     for number, line in enumerate(lines, start=1):
         if not line.strip() or line.startswith("#"):
             continue
         fields = [f.strip() for f in line.split(",")]
-        if not header_seen and not _is_number(fields[0]):
+        if not header_seen and not rows and not _is_number(fields[0]):
             header_seen = True
             continue
         if len(fields) != 3:
             raise InputError(
                 path, f"expected 3 fields (wavelength_nm,n,k), got {len(fields)}", line=number
             )
-        try:
-            rows.append([float(f) for f in fields])
-        except ValueError:
-            bad = next(i for i, f in enumerate(fields) if not _is_number(f))
-            raise InputError(
-                path,
-                f"not a number: {fields[bad]!r}",
-                line=number,
-                field=("wavelength_nm", "n", "k")[bad],
-            ) from None
+        row = []
+        for column, text in zip(("wavelength_nm", "n", "k"), fields, strict=True):
+            value = float(text) if _is_number(text) else None
+            if value is None:
+                raise InputError(path, f"not a number: {text!r}", line=number, field=column)
+            if not math.isfinite(value):
+                raise InputError(path, f"{text} is not a finite number", line=number,
+                                 field=column)
+            if column != "wavelength_nm" and abs(value) > MAX_INDEX:
+                raise InputError(path, f"{column} = {text} is not a refractive index "
+                                 f"(|{column}| <= {MAX_INDEX:g})", line=number, field=column)
+            row.append(value)
+        if not 0 < row[0] < 1e6:
+            raise InputError(path, f"wavelength {fields[0]} nm is not in (0, 1e6)", line=number,
+                             field="wavelength_nm")
+        if row[2] < 0:
+            raise InputError(path, f"k = {fields[2]} is negative (an absorbing medium has k >= 0)",
+                             line=number, field="k")
+        rows.append(row)
+        numbers.append(number)
     if len(rows) < 4:
         raise InputError(path, "an n,k table needs at least 4 rows")
     table = np.array(rows)
-    if np.any(np.diff(table[:, 0]) <= 0):
-        raise InputError(path, "wavelengths must be strictly increasing", field="wavelength_nm")
-    return Metal(name, table[:, 0], table[:, 1], table[:, 2], source)
+    steps = np.diff(table[:, 0])
+    if np.any(steps <= 0):
+        bad = int(np.flatnonzero(steps <= 0)[0]) + 1
+        raise InputError(path, "wavelengths must be strictly increasing", line=numbers[bad],
+                         field="wavelength_nm")
+    return Metal(name, table[:, 0], table[:, 1], table[:, 2], source, str(path))
 
 
 def _is_number(text: str) -> bool:

@@ -38,12 +38,14 @@ from sharprgb.illuminants import Illuminant, get_illuminant
 from sharprgb.spaces import ColorSpace, get_space, matrix_adaptation
 
 __all__ = [
+    "ADAPT_IN_SPACE",
     "CATS",
     "get_cat",
     "adaptation_matrix",
     "Prefilter",
     "prefilter_reflectances",
     "light_colors",
+    "light_group_transform",
     "naive_reflectance_colors",
     "naive_light_color",
     "display_matrix",
@@ -60,11 +62,35 @@ CATS: dict[str, np.ndarray] = {
 }
 
 
-def get_cat(name: str) -> np.ndarray:
-    """Return the cone matrix of chromatic-adaptation transform ``name`` (case-insensitive)."""
+#: The ``cat`` that white-balances in the rendering space's own primaries (a diagonal scaling
+#: of that space's RGB), instead of in a fixed cone space.
+ADAPT_IN_SPACE = "space"
+
+
+def get_cat(name: str, space: str | ColorSpace | None = None) -> np.ndarray:
+    """Return the cone matrix of chromatic-adaptation transform ``name`` (case-insensitive).
+
+    ``name="space"`` (:data:`ADAPT_IN_SPACE`) is von Kries in the primaries of ``space``: its
+    XYZ → RGB matrix (the identity for ``xyz``), so the white balance is a diagonal scaling of
+    the rendering space's own channels.
+
+    Examples
+    --------
+    >>> bool(np.allclose(get_cat("space", "xyz"), np.eye(3)))
+    True
+    """
     key = name.strip().lower().replace(" ", "")
+    if key == ADAPT_IN_SPACE:
+        if space is None:
+            raise UnknownNameError("chromatic adaptation", name, list(CATS))
+        space_ = space if isinstance(space, ColorSpace) else get_space(space)
+        if space_.key == "xyz":
+            return np.eye(3)
+        return space_.matrix_from_XYZ_D65
     if key not in CATS:
-        raise UnknownNameError("chromatic adaptation", name, closest_names(name, list(CATS)))
+        raise UnknownNameError(
+            "chromatic adaptation", name, closest_names(name, [*CATS, ADAPT_IN_SPACE])
+        )
     return CATS[key]
 
 
@@ -73,8 +99,11 @@ def adaptation_matrix(
     display_white: str | Illuminant = "D65",
     cat: str = "sharp",
     observer: str = "1931",
+    space: str | ColorSpace | None = None,
 ) -> np.ndarray:
     """Von Kries matrix taking XYZ under ``illuminant`` to XYZ at ``display_white`` (Eq. 2).
+
+    ``space`` is needed only for ``cat="space"`` (von Kries in that space's primaries).
 
     Examples
     --------
@@ -84,7 +113,8 @@ def adaptation_matrix(
     array([ 0.9505,  1.    ,  1.0891])
     """
     return matrix_adaptation(
-        white_XYZ(illuminant, observer), display_white_XYZ(display_white, observer), get_cat(cat)
+        white_XYZ(illuminant, observer), display_white_XYZ(display_white, observer),
+        get_cat(cat, space),
     )
 
 
@@ -138,7 +168,7 @@ class Prefilter:
         observer = observer_name(observer)
         wavelengths = np.asarray(wavelengths, dtype=np.float64)
         weights = tristimulus_weights(illuminant, wavelengths, observer)
-        adaptation = adaptation_matrix(illuminant, display_white, cat, observer)
+        adaptation = adaptation_matrix(illuminant, display_white, cat, observer, space)
         if space.key == "xyz":
             matrix = weights / white_XYZ(illuminant, observer)
         else:
@@ -239,10 +269,52 @@ def light_colors(
     whites = np.array([white_XYZ(i, observer) for i in illuminants])
     if space_.key == "xyz":
         return whites
-    adaptation = adaptation_matrix(dominant, display_white, cat, observer)
+    adaptation = adaptation_matrix(dominant, display_white, cat, observer, space_)
     to_space = space_.matrix_from_XYZ_D65 @ adaptation
     dominant_rgb = to_space @ white_XYZ(dominant, observer)
     return (whites @ to_space.T) / dominant_rgb
+
+
+def light_group_transform(
+    illuminant: str | Illuminant,
+    scene_white: np.ndarray,
+    space: str | ColorSpace = "sharp",
+    display_white: str = "D65",
+    cat: str = "sharp",
+    observer: str = "1931",
+) -> tuple[np.ndarray, np.ndarray]:
+    """The colors of one per-illuminant light group: its XYZ → space matrix and light color.
+
+    A scene lit by lamps of several spectra is rendered as one pass per spectrum (only that
+    spectrum's lamps on, materials prefiltered for it) and the passes summed.  Every pass is
+    white-balanced by the *same* von Kries step, from ``scene_white`` (the lamps' combined
+    white, XYZ) to ``display_white``, so the sum is the spectral image balanced as a viewer
+    of the whole scene would be, and direct light is exact under every lamp.
+
+    Returns ``(T, light)``: ``T`` (3, 3) takes XYZ under ``illuminant`` (white Y = 1) to the
+    rendering space (for ``xyz``, the identity: it is balanced after rendering); ``light``
+    (3,) is the group's lamp color ``T · XYZ_w`` at unit luminance.  A material's color is
+    ``T · XYZ_m / light`` per channel, so that the renderer's product with the lamp gives
+    ``T · XYZ_m``, and the perfect reflector is (1, 1, 1).
+
+    Examples
+    --------
+    >>> from sharprgb.colorimetry import white_XYZ
+    >>> T, light = light_group_transform("A", white_XYZ("A"))
+    >>> light.round(6)
+    array([ 1.,  1.,  1.])
+    """
+    space_ = space if isinstance(space, ColorSpace) else get_space(space)
+    scene_white = np.asarray(scene_white, dtype=np.float64)
+    if space_.key == "xyz":
+        transform = np.eye(3)
+    else:
+        adaptation = matrix_adaptation(
+            scene_white / scene_white[1], display_white_XYZ(display_white, observer),
+            get_cat(cat, space_),
+        )
+        transform = space_.matrix_from_XYZ_D65 @ adaptation
+    return transform, transform @ white_XYZ(illuminant, observer)
 
 
 def _equal_energy_rgb(space: ColorSpace, observer: str) -> np.ndarray:
@@ -296,7 +368,8 @@ def display_matrix(
         scene_white = white_XYZ(scene_white, observer)
     scene_white = np.asarray(scene_white, dtype=np.float64)
     adaptation = matrix_adaptation(
-        scene_white / scene_white[1], display_white_XYZ(display_white, observer), get_cat(cat)
+        scene_white / scene_white[1], display_white_XYZ(display_white, observer),
+        get_cat(cat, space_),
     )
     if method == "prefiltered":
         return adaptation

@@ -35,6 +35,7 @@ __all__ = [
     "COLOR_SPACES",
     "RENDERING_SPACES",
     "get_space",
+    "exr_chromaticities",
     "xy_to_XYZ",
     "matrix_adaptation",
     "SHARP_D65_WHITE",
@@ -278,10 +279,56 @@ def get_space(name: str) -> ColorSpace:
     --------
     >>> get_space("Linear Rec.709 (sRGB)").key
     'srgb'
+
+    ``fit:FIT.json`` reads the basis that ``sharprgb basis fit`` wrote (see
+    :func:`sharprgb.basis.space.fitted_space`).
     """
     wanted = name.strip().lower()
+    if wanted.startswith("fit:"):
+        return _fitted_space(name.strip())
     for space in COLOR_SPACES.values():
         names = (space.key, space.ocio_name, *space.aliases)
         if wanted in (n.lower() for n in names):
             return space
+    for space in FITTED_SPACES.values():
+        if wanted in (n.lower() for n in (space.key, space.ocio_name, *space.aliases)):
+            return space
     raise UnknownNameError("color space", name, closest_names(name, list(COLOR_SPACES)))
+
+
+#: Fitted bases read so far (``fit:FIT.json``), by key; kept apart from :data:`COLOR_SPACES`
+#: so the OCIO config and the reports' standard lists never change with what a session read.
+FITTED_SPACES: dict[str, ColorSpace] = {}
+
+
+def _fitted_space(name: str) -> ColorSpace:
+    """``fit:PATH`` (a fit file, read each time) or ``fit:NAME`` (a fit already read)."""
+    from pathlib import Path
+
+    from sharprgb.basis.space import fitted_space
+
+    target = name[len("fit:"):].strip()
+    known = [s for s in FITTED_SPACES.values() if name.lower() in (a.lower() for a in s.aliases)]
+    if not Path(target).is_file() and known:
+        return known[-1]
+    space = fitted_space(target, key=f"fit:{target}")
+    FITTED_SPACES[space.key] = space
+    return space
+
+
+#: OpenEXR's convention for CIE XYZ data: red (1, 0), green (0, 1), blue (0, 0), white 1/3.
+XYZ_CHROMATICITIES = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1 / 3, 1 / 3)
+
+
+def exr_chromaticities(space: str | ColorSpace) -> tuple[float, ...]:
+    """OpenEXR ``chromaticities`` (rx, ry, gx, gy, bx, by, wx, wy) of a color space.
+
+    Examples
+    --------
+    >>> exr_chromaticities("srgb")
+    (0.64, 0.33, 0.3, 0.6, 0.15, 0.06, 0.3127, 0.329)
+    """
+    space = space if isinstance(space, ColorSpace) else get_space(space)
+    if space.primaries is None:
+        return XYZ_CHROMATICITIES
+    return tuple(float(v) for v in (*np.asarray(space.primaries).reshape(-1), *space.white_xy))

@@ -5,7 +5,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-PARTS = ("ocio", "luts", "lut-figures", "palette-figures", "validation-figures")
+PARTS = (
+    "ocio",
+    "luts",
+    "lut-figures",
+    "palette-figures",
+    "texture-figures",
+    "validation-figures",
+    "validation-gi",
+    "basis-figures",
+)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -15,9 +24,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="regenerate the committed configs, LUTs and docs pictures",
         description=(
             "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
-            "(sharprgb luts build), docs/images/luts/, docs/images/palettes/ and "
-            "docs/images/validation/ with the "
-            "results table of docs/validation.md. Tests fail when the committed ones are stale."
+            "(sharprgb luts build), docs/images/luts/, docs/images/palettes/, "
+            "docs/images/textures/, docs/images/validation/ with the results table of "
+            "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
+            "few minutes), and docs/images/spaces/ with the tables of docs/spaces.md. "
+            "Tests fail when the committed ones are stale."
         ),
     )
     parser.add_argument("--root", default=".", help="repository root (default: .)")
@@ -48,9 +59,24 @@ def run(args: argparse.Namespace) -> int:
 
         for path in write_doc_figures(root / "docs" / "images" / "palettes"):
             print(path)
+    if "texture-figures" in parts:
+        from sharprgb.texture.figures import DOC_FIGURE as TEXTURE_FIGURE
+        from sharprgb.texture.figures import write_texture_figure
+
+        print(write_texture_figure(root / "docs" / TEXTURE_FIGURE))
     if "validation-figures" in parts:
         from sharprgb.render.doc_figures import write_validation_doc_figures
 
         for path in write_validation_doc_figures(root / "docs"):
+            print(path)
+    if "validation-gi" in parts:
+        from sharprgb.render.doc_gi import write_gi_doc
+
+        for path in write_gi_doc(root / "docs"):
+            print(path)
+    if "basis-figures" in parts:
+        from sharprgb.basis.doc_figures import write_basis_doc
+
+        for path in write_basis_doc(root / "docs"):
             print(path)
     return 0

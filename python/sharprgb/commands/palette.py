@@ -19,7 +19,8 @@ space to the display white, in the rendering space you render in.  Direct light 
 dominant source then renders exactly; a white reflector is (1, 1, 1).
 
 Materials (--materials, repeat or mix): colorchecker (default), babelcolor, iso17321, mgf;
-CSV / CGATS / X-Rite / Argyll measurement files; metals gold, silver, copper (normal-incidence
+CSV / CGATS / X-Rite / Argyll / CxF3 measurement files (--condition M1 picks a CxF
+measurement condition); metals gold, silver, copper (normal-incidence
 Fresnel color plus edge tint), metal:FILE for a wavelength_nm,n,k table; RGB-only lists (.json,
 or a CSV with name,r,g,b) passed through or spectrally upsampled (--rgb-method).
 
@@ -27,6 +28,11 @@ One palette is written per (illuminant, space, format): --output FILE for one, -
 for a batch (files <illuminant>_<space>.<ext>, plus metamerism.csv).  Out-of-gamut colors are
 kept and flagged; display-referred formats (ase, gpl, kpl, css, png, compare) go through the
 OCIO config's "sRGB - Display" view and mark the swatches they had to clip.
+
+--inconstancy reports instead how far each swatch moves between lamps for a viewer adapted to
+each (ΔE2000 against the first --illuminant, or --reference), worst first, with the CIE
+special metamerism index of --pair standard,sample: a table on screen and, with --out-dir,
+inconstancy.csv, .json and .png (palettes too when --format is given).
 """
 
 EXAMPLES = """\
@@ -38,6 +44,10 @@ examples:
       --illuminant D65 --format all --out-dir out/palettes
   sharprgb palette --illuminants all --space sharp --space srgb --space acescg --format csv \\
       --out-dir out/all-lights
+  sharprgb palette --materials swatches.cxf --condition M1 --illuminant FL2 --format all \\
+      --out-dir out/cxf
+  sharprgb palette --inconstancy --materials paints.cxf --illuminant A --illuminant FL2 \\
+      --illuminant LED-B3 --pair "red,red 2" --out-dir out/inconstancy
 """
 
 
@@ -64,6 +74,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="append",
         metavar="SET",
         help="dataset name, metal, measurement file or RGB list (repeatable; default colorchecker)",
+    )
+    what.add_argument(
+        "--condition",
+        metavar="COND",
+        help="CxF3 files: the measurement condition to read, M0-M3 or a ColorSpecification Id "
+        "(needed when a file holds several)",
     )
     what.add_argument(
         "--rgb-method",
@@ -112,7 +128,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     light.add_argument(
         "--cat",
         default="sharp",
-        help="chromatic adaptation: sharp (default), bradford, cat02, cat16",
+        help="chromatic adaptation: sharp (default), bradford, cat02, cat16, or space (von "
+        "Kries in each rendering space's own primaries)",
+    )
+    light.add_argument(
+        "--adapt-in",
+        choices=("sharp", "space"),
+        default=None,
+        help="white balance in Sharp primaries (the paper's; same as --cat sharp) or in the "
+        "rendering space's own primaries (same as --cat space)",
     )
     light.add_argument("--observer", default="1931", help="1931 (2°, default) or 1964 (10°)")
     out = parser.add_argument_group("output")
@@ -145,6 +169,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "MaterialX name (default acescg)",
     )
     out.add_argument("--quiet", "-q", action="store_true", help="no progress bar and no summary")
+    report = parser.add_argument_group("color inconstancy report")
+    report.add_argument(
+        "--inconstancy",
+        action="store_true",
+        help="per swatch, ΔE2000 between each lamp and the reference lamp, each adapted to "
+        "its own white (table; with --out-dir also inconstancy.csv/.json/.png)",
+    )
+    report.add_argument(
+        "--reference",
+        metavar="LIGHT",
+        help="reference lamp of the report (default: the first --illuminant)",
+    )
+    report.add_argument(
+        "--pair",
+        action="append",
+        default=[],
+        metavar="STD,SAMPLE",
+        help="also give the CIE special metamerism index of these two swatches (repeatable)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -182,6 +225,7 @@ def run(args: argparse.Namespace) -> int:
         )
     illuminants = resolve_illuminants(names)
     spaces = resolve_spaces(args.space or ["sharp"])
+    _warn_dead_channels(illuminants, spaces)
     if args.format:
         formats = resolve_formats(args.format)
     elif args.output and args.output != "-":
@@ -191,17 +235,25 @@ def run(args: argparse.Namespace) -> int:
     materialx_space("sharp", args.mtlx_colorspace)
     for light in args.secondary:
         resolve_illuminants([light])
-    materials = gather_materials(args.materials or ["colorchecker"], args.rgb_method)
+    materials = gather_materials(
+        args.materials or ["colorchecker"], args.rgb_method, args.condition
+    )
+    if args.condition and not any(i.kind == "CxF3 file" for i in materials.inputs):
+        raise SharpRGBError("--condition chooses a CxF3 measurement condition; no CxF3 file given")
     options = WriteOptions(shader=args.shader, mtlx_colorspace=args.mtlx_colorspace)
     settings = dict(
         display_white=args.display_white,
-        cat=args.cat,
+        cat=args.adapt_in or args.cat,
         observer=args.observer,
         secondary=args.secondary,
     )
     count = len(illuminants) * len(spaces) * len(formats)
     err = Console(stderr=True)
     show = not args.quiet
+    if args.inconstancy or args.pair or args.reference:
+        _inconstancy(args, materials, illuminants, settings)
+        if not args.format:
+            return 0
 
     if args.out_dir:
         result = run_batch(
@@ -241,6 +293,48 @@ def run(args: argparse.Namespace) -> int:
         target = err if to_stdout else Console()
         target.print(summary_table(metamerism_rows([palette])))
     return 0
+
+
+def _warn_dead_channels(illuminants, spaces) -> None:
+    """One warning line per lamp that leaves a channel of a rendering space near zero."""
+    import warnings
+
+    from sharprgb.basis.lamps import lamp_warning
+    from sharprgb.errors import SharpRGBWarning
+
+    for illuminant in illuminants:
+        for space in spaces:
+            found = lamp_warning(illuminant, space)
+            if found is not None:
+                warnings.warn(found.line(), SharpRGBWarning, stacklevel=2)
+
+
+def _inconstancy(args: argparse.Namespace, materials, illuminants, settings: dict) -> None:
+    """Compute, print and (with --out-dir) write the color inconstancy report."""
+    from sharprgb.palette.batch import resolve_illuminants
+    from sharprgb.palette.inconstancy import compute_inconstancy, parse_pair
+    from sharprgb.palette.inconstancy_report import inconstancy_table, write_inconstancy
+
+    if not args.inconstancy:
+        raise SharpRGBError("--reference and --pair belong to the report: add --inconstancy")
+    if args.output:
+        raise SharpRGBError("the inconstancy report is three files: give --out-dir DIR")
+    reference = resolve_illuminants([args.reference])[0] if args.reference else None
+    report = compute_inconstancy(
+        materials,
+        illuminants,
+        reference,
+        [parse_pair(p) for p in args.pair],
+        settings["display_white"],
+        settings["cat"],
+        settings["observer"],
+    )
+    files = write_inconstancy(report, args.out_dir) if args.out_dir else []
+    if not args.quiet:
+        console = Console()
+        console.print(inconstancy_table(report))
+        if files:
+            console.print(f"wrote {', '.join(p.name for p in files)} to {args.out_dir}")
 
 
 def _print_to_stdout(palette, fmt: str, options) -> None:

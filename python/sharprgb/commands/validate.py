@@ -8,6 +8,10 @@ import time
 from sharprgb.errors import SharpRGBError
 
 DEFAULT_OUT = "out/validation"
+#: Default image width per backend.
+DEFAULT_RESOLUTION = {"pyrender": 512, "mitsuba": 128}
+#: Most pixels a run may ask for: the pyrender backend holds about 5 KB per pixel.
+MAX_PIXELS = {"pyrender": 2048 * 2048, "mitsuba": 1024 * 1024}
 
 
 def _bands(text: str) -> int | None:
@@ -23,6 +27,29 @@ def _bands(text: str) -> int | None:
     if bands < 3:
         raise argparse.ArgumentTypeError(f"need at least 3 bands, got {bands}")
     return bands
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _adapt_in(text: str) -> tuple[str, ...]:
+    from sharprgb.render.validate import ADAPT_IN
+
+    values = tuple(v.strip() for v in text.split(",") if v.strip())
+    for value in values:
+        if value not in ADAPT_IN:
+            raise argparse.ArgumentTypeError(
+                f"expected a comma-separated list of {', '.join(ADAPT_IN)}, not {value!r}")
+    if not values:
+        raise argparse.ArgumentTypeError("--adapt-in is empty")
+    return values
 
 
 def _resolution(text: str) -> int:
@@ -42,16 +69,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="render a scene spectrally and in RGB, and report the errors",
         description=(
             "Render a scene (default: the paper's ward2002 room) with a spectral reference and "
-            "in RGB - naive and prefiltered, in each rendering space - on the same float64 "
-            "geometry (pyrender visibility buffer, exact shadows, one mirror bounce), and write "
-            "results.json, table.md, EXR renders, OCIO-displayed PNG previews, ΔE maps, charts "
-            "and index.html."
+            "in RGB - naive and prefiltered, in each rendering space - and write results.json, "
+            "table.md, EXR renders, OCIO-displayed PNG previews, ΔE maps, charts and "
+            "index.html.  --backend pyrender (default): the same float64 geometry for both "
+            "(pyrender visibility buffer, exact shadows, one mirror bounce), exact where the "
+            "theory says so.  --backend mitsuba: Mitsuba 3 path tracing with interreflections "
+            "(spectral variant as reference, RGB variant fed the same colors), with a measured "
+            "noise floor."
         ),
     )
     parser.add_argument("--scene", default="ward2002",
                         help="shipped scene name or TOML scene file (default: ward2002)")
-    parser.add_argument("--resolution", type=_resolution, default=512,
-                        help="image width in pixels (default: 512)")
+    parser.add_argument("--backend", choices=("pyrender", "mitsuba"), default="pyrender",
+                        help="pyrender: direct light and one mirror bounce, exact (default); "
+                             "mitsuba: Mitsuba 3 path tracing with interreflections")
+    parser.add_argument("--resolution", type=_resolution, default=None,
+                        help="image width in pixels (default: 512 pyrender, 128 mitsuba)")
+    parser.add_argument("--quality", choices=("test", "preview", "final"), default="preview",
+                        help="mitsuba: samples per pixel of the reference / RGB renders: test "
+                             "128/64, preview 512/256 (default), final 16384/8192")
+    parser.add_argument("--spp", type=_positive, default=None, metavar="N",
+                        help="mitsuba: samples per pixel of every render (overrides --quality; "
+                             "the reference gets 2N)")
+    parser.add_argument("--max-depth", type=_positive, default=16, metavar="N",
+                        help="mitsuba: path depth, 2 = direct light only, 16 = full global "
+                             "illumination with Russian roulette (default: 16)")
+    parser.add_argument("--adapt-in", type=_adapt_in, default=None, metavar="sharp,space",
+                        help="white balance of the prefiltered renders: sharp (von Kries in "
+                             "Sharp, the paper's), space (in the rendering space's own "
+                             "primaries), or both (default: sharp for pyrender, sharp,space "
+                             "for mitsuba)")
     parser.add_argument("--bands", type=_bands, default=None, metavar="N|1nm",
                         help="spectral bands of the reference: N boxes over 380-720 nm (69 = "
                              "the paper's) or 1nm, every sample of the integration grid "
@@ -88,6 +135,35 @@ class _RichProgress:
             self.progress.update(self.task, completed=self.progress.tasks[self.task].total)
 
 
+def _pass_size(spp: int) -> int:
+    """Samples per render call: a square (multijitter's strata), at most 256, dividing spp."""
+    for size in (256, 64, 16, 4, 1):
+        if spp % size == 0:
+            return size
+    return 1
+
+
+def _backend(args: argparse.Namespace, resolution: int):
+    """The renderer the options ask for (the pyrender one is the default of run_validation)."""
+    if args.backend == "pyrender":
+        for option, given in (("--spp", args.spp), ("--max-depth", args.max_depth != 16)):
+            if given:
+                raise SharpRGBError(f"{option} applies to --backend mitsuba only")
+        return None
+    if args.bands is not None:
+        raise SharpRGBError("--bands applies to the pyrender backend only (Mitsuba samples "
+                            "wavelengths continuously)")
+    from sharprgb.render.mitsuba.backend import QUALITY, MitsubaBackend, MitsubaSettings
+
+    spp_reference, spp_rgb = QUALITY[args.quality]
+    if args.spp is not None:
+        spp_reference, spp_rgb = 2 * args.spp, args.spp
+    settings = MitsubaSettings(resolution=resolution, spp_reference=spp_reference,
+                               spp_rgb=spp_rgb, max_depth=args.max_depth,
+                               pass_spp=_pass_size(spp_rgb))
+    return MitsubaBackend(settings)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the validation and write the report."""
     from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
@@ -99,10 +175,19 @@ def run(args: argparse.Namespace) -> int:
         raise SharpRGBError("--spaces is empty")
     start = time.perf_counter()
     scene = load_scene(args.scene)
+    resolution = args.resolution or DEFAULT_RESOLUTION[args.backend]
+    width, height = scene.camera.size(resolution)
+    if width * height > MAX_PIXELS[args.backend]:
+        raise SharpRGBError(
+            f"--resolution {resolution} gives {width}x{height} = {width * height:,} pixels; the "
+            f"{args.backend} backend is limited to {MAX_PIXELS[args.backend]:,} on this machine")
+    backend = _backend(args, resolution)
+    adapt_in = args.adapt_in or (("sharp", "space") if args.backend == "mitsuba" else ("sharp",))
     display = DisplayPipeline(find_ocio_config(args.ocio))
     writer = ReportWriter(args.out, display)
+    options = {"backend": backend, "adapt_in": adapt_in, "image_sink": writer}
     if args.quiet:
-        result = run_validation(scene, args.resolution, args.bands, spaces, image_sink=writer)
+        result = run_validation(scene, resolution, args.bands, spaces, **options)
         writer.finish(result)
         return 1 if result.exactness["passed"] is False else 0
     from rich.console import Console
@@ -112,15 +197,24 @@ def run(args: argparse.Namespace) -> int:
     with Progress("[progress.description]{task.description}", BarColumn(), MofNCompleteColumn(),
                   TimeElapsedColumn(), console=console) as bar:
         progress = _RichProgress(bar)
-        result = run_validation(scene, args.resolution, args.bands, spaces, image_sink=writer,
-                                progress=progress)
+        result = run_validation(scene, resolution, args.bands, spaces, progress=progress,
+                                **options)
         progress.start("figures and report", 1)
         paths = writer.finish(result)
         progress.advance()
     exact = result.exactness
+    sampling = f"{result.bands} bands" if result.bands else "spectral path tracing"
     print(f"scene {result.scene}: {result.resolution[0]}x{result.resolution[1]}, "
-          f"{result.bands} bands, {len(result.rows)} comparisons in "
-          f"{time.perf_counter() - start:.1f} s")
+          f"{sampling}, {len(result.rows)} comparisons in "
+          f"{time.perf_counter() - start:.1f} s ({result.backend})")
+    if result.noise_floor:
+        noise = result.noise_floor
+        print(f"noise floor (reference vs reference): dE94 {noise['de94_p50']:.2f} / "
+              f"{noise['de94_p98']:.2f}, dE2000 {noise['de2000_p50']:.2f} / "
+              f"{noise['de2000_p98']:.2f} (50% / 98%)")
+    if not exact["applies"] and result.backend != "pyrender":
+        print(f"report: {paths['html']}")
+        return 0
     verdict = {True: "ok", False: "FAILED", None: "bound applies to the 1 nm reference only"}
     print(f"exactness where theory says so: worst dE94 {exact['worst_de94']:.1e} "
           f"({verdict[exact['passed']]}, bound {exact['threshold_de94']:g})")

@@ -3,7 +3,8 @@
 :func:`convert_image` reads every subimage with OpenImageIO, runs the R, G, B channels through
 a PyOpenColorIO CPU processor (in row chunks on all cores; OCIO releases the GIL), leaves any
 other channel (alpha, depth, AOVs) as it was, stamps the EXR ``chromaticities`` of the output
-space and writes through a temporary file in the output's folder.
+space and writes through a temporary file in the output's folder (the file side lives in
+:mod:`sharprgb.ocio.images`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import OpenImageIO as oiio
 import PyOpenColorIO as ocio
 
 from sharprgb.errors import InputError, SharpRGBError, UnknownNameError, closest_names
-from sharprgb.io_utils import atomic_path
+from sharprgb.ocio.images import read_image, rgb_indices, write_image
 
 __all__ = [
     "Conversion",
@@ -291,13 +292,6 @@ def chromaticities_for(config: ocio.Config, target: str) -> tuple[float, ...] | 
     return tuple(round(float(v), 7) for v in values)  # float32 noise off; EXR holds float32
 
 
-def _rgb_indices(spec: oiio.ImageSpec) -> list[int] | None:
-    names = [n.upper() for n in spec.channelnames]
-    if all(c in names for c in "RGB"):
-        return [names.index(c) for c in "RGB"]
-    return None
-
-
 def _is_linear(processor: ocio.Processor) -> bool:
     optimized = processor.getOptimizedProcessor(ocio.OPTIMIZATION_DEFAULT)
     return all(isinstance(t, ocio.MatrixTransform) for t in optimized.createGroupTransform())
@@ -374,7 +368,7 @@ def _convert_pixels(
     pixels: np.ndarray, spec: oiio.ImageSpec, processor: ocio.Processor, unpremultiply: bool,
     threads: int | None,
 ) -> tuple[str, ...]:
-    indices = _rgb_indices(spec)
+    indices = rgb_indices(spec)
     if indices is None:
         return ()
     alpha = spec.alpha_channel
@@ -399,91 +393,6 @@ def _convert_pixels(
     if unpremultiply:
         pixels[..., indices] *= weight
     return tuple(spec.channelnames[i] for i in indices)
-
-
-def _read_format(spec: oiio.ImageSpec, unpremultiply: bool) -> tuple[oiio.TypeDesc, type]:
-    """Half images stay half (OCIO takes them directly; no conversion pass); else float."""
-    formats = spec.channelformats or (spec.format,)
-    if not unpremultiply and all(f == oiio.TypeHalf for f in formats):
-        return oiio.TypeDesc(oiio.UNKNOWN), np.float16  # native: OIIO's fastest read
-    return oiio.TypeDesc(oiio.FLOAT), np.float32
-
-
-def _read(
-    path: Path, unpremultiply: bool = False
-) -> tuple[list[oiio.ImageSpec], list[np.ndarray]]:
-    if not path.is_file():
-        raise InputError(path, "image not found")
-    image = oiio.ImageInput.open(str(path))
-    if image is None:
-        raise InputError(path, f"cannot read the image: {oiio.geterror() or 'unknown format'}")
-    specs, pixels = [], []
-    try:
-        subimage = 0
-        while image.seek_subimage(subimage, 0):
-            spec = oiio.ImageSpec(image.spec())
-            if spec.deep:
-                raise InputError(path, "deep images cannot be color-converted")
-            form, dtype = _read_format(spec, unpremultiply)
-            data = image.read_image(subimage, 0, 0, spec.nchannels, form)
-            if data is None:
-                raise InputError(path, f"cannot read the pixels: {image.geterror()}")
-            specs.append(spec)
-            pixels.append(np.ascontiguousarray(data, dtype=dtype))
-            subimage += 1
-    finally:
-        image.close()
-    return specs, pixels
-
-
-def _color_channels_only(spec: oiio.ImageSpec, data: np.ndarray, alpha: bool):
-    """R, G, B (and alpha) of a subimage, for formats that take no other channels."""
-    keep = list(_rgb_indices(spec) or range(min(3, spec.nchannels)))
-    if alpha and 0 <= spec.alpha_channel < spec.nchannels and spec.alpha_channel not in keep:
-        keep.append(spec.alpha_channel)
-    reduced = oiio.ImageSpec(spec)
-    names = [spec.channelnames[i] for i in keep]
-    reduced.nchannels = len(keep)
-    reduced.channelnames = tuple(names)
-    reduced.alpha_channel = len(keep) - 1 if len(keep) == 4 else -1
-    reduced.channelformats = ()
-    reduced.z_channel = -1
-    dropped = tuple(n for n in spec.channelnames if n not in names)
-    return reduced, np.ascontiguousarray(data[..., keep]), dropped
-
-
-def _write(path: Path, specs: list[oiio.ImageSpec], pixels: list[np.ndarray]) -> tuple[str, ...]:
-    """Write the subimages to ``path`` atomically; return channels the format could not take."""
-    from sharprgb.ocio.files import publish_mode
-
-    dropped: tuple[str, ...] = ()
-    with atomic_path(path) as temp:
-        out = oiio.ImageOutput.create(str(temp))
-        if out is None:
-            raise SharpRGBError(f"cannot write {path}: {oiio.geterror()}")
-        if len(specs) > 1 and not out.supports("multiimage"):
-            specs, pixels = specs[:1], pixels[:1]
-        alpha = bool(out.supports("alpha"))
-        if not out.supports("nchannels") and specs[0].nchannels > 3 + alpha:
-            reduced = [
-                _color_channels_only(s, p, alpha) for s, p in zip(specs, pixels, strict=True)
-            ]
-            specs = [r[0] for r in reduced]
-            pixels = [r[1] for r in reduced]
-            dropped = reduced[0][2]
-        opened = out.open(str(temp), specs) if len(specs) > 1 else out.open(str(temp), specs[0])
-        if not opened:
-            raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
-        try:
-            for index, (spec, data) in enumerate(zip(specs, pixels, strict=True)):
-                if index and not out.open(str(temp), spec, "AppendSubimage"):
-                    raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
-                if not out.write_image(data):
-                    raise SharpRGBError(f"cannot write {path}: {out.geterror()}")
-        finally:
-            out.close()
-    publish_mode(path)
-    return dropped
 
 
 def convert_image(
@@ -548,7 +457,7 @@ def convert_image(
         source = found[0] if isinstance(found, tuple) else found  # (name, rule index)
     processor, what = build_processor(config, source, target, display, view, looks)
     unpremultiply = unpremultiply and not _is_linear(processor)  # a matrix commutes with alpha
-    specs, pixels = _read(input_path, unpremultiply)
+    specs, pixels = read_image(input_path, unpremultiply)
     converted = tuple(
         _convert_pixels(data, spec, processor, unpremultiply, threads)
         for spec, data in zip(specs, pixels, strict=True)
@@ -563,7 +472,7 @@ def convert_image(
             spec.erase_attribute("chromaticities")
         else:
             spec.attribute("chromaticities", oiio.TypeDesc("float[8]"), chromaticities)
-    dropped = _write(output_path, specs, pixels)
+    dropped = write_image(output_path, specs, pixels)
     return Conversion(
         input_path, output_path, resolve_color_space(config, source), what, tuple(looks),
         (specs[0].width, specs[0].height), converted, chromaticities, dropped,

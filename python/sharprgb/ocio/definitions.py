@@ -29,12 +29,65 @@ __all__ = [
     "FileRule",
     "FILE_RULES",
     "ADAPTATION_ILLUMINANTS",
+    "TextureInput",
+    "TEXTURE_INPUTS",
+    "RoundTrip",
+    "ROUND_TRIP_GOAL",
+    "ROUND_TRIP_ABOVE_BLACK",
+    "FAST_POW_ROUND_TRIP",
     "GAMUT_COMPRESSION_LOOK",
     "SCENE_LINEAR",
     "SRGB_TEXTURE",
     "SHARP_LOG",
     "RAW",
 ]
+
+
+#: Largest float32 round-trip error (space → scene_linear → space, two processors) every
+#: invertible space meets with OCIO's lossless optimisation, unless its :class:`RoundTrip`
+#: states more (measured by ``tests/test_ocio_round_trips.py`` on every OCIO release).
+ROUND_TRIP_GOAL = 1e-5
+#: Code value from which :attr:`RoundTrip.above_black` counts: channels all at least this.
+ROUND_TRIP_ABOVE_BLACK = 0.03
+#: Round-trip error of the power and log curves with OCIO's *default* CPU optimisation, whose
+#: ``OPTIMIZATION_FAST_LOG_EXP_POW`` evaluates pow, log and exp approximately (measured:
+#: 1.74e-5 for the sRGB curve at code 1.0, identical on OCIO 2.2.1 ... 2.6.0).
+FAST_POW_ROUND_TRIP = 1.8e-5
+
+
+@dataclass(frozen=True)
+class RoundTrip:
+    """A space whose float32 round trips miss :data:`ROUND_TRIP_GOAL`: what was measured.
+
+    The numbers are the max absolute error in the space's code values over a 65-level and a
+    25-level grid of [0, 1] (plus steps near black and a grey ramp), rounded up to two
+    digits; the config states them in the space's description.
+
+    Attributes
+    ----------
+    lossless
+        With ``OPTIMIZATION_LOSSLESS`` (or the default without fast pow).
+    default
+        With OCIO's default CPU optimisation.
+    above_black
+        With lossless optimisation, over the samples whose code values are all at least
+        :data:`ROUND_TRIP_ABOVE_BLACK`; ``None`` when the error is not a near-black one.
+    cause
+        Where the error arises and why float32 cannot do better, in a few words.
+    """
+
+    lossless: float
+    default: float
+    above_black: float | None
+    cause: str
+
+
+#: Near black a pure power has an infinite slope: the float32 rounding (about 1e-7) that a
+#: dark channel picks up from the bright ones in the matrices becomes 1e-7 ** (1 / gamma).
+_POWER_NEAR_BLACK = (
+    "near black, where the float32 rounding a dark channel picks up from the bright ones in "
+    "the matrices meets the curve's infinite slope at 0"
+)
 
 
 @dataclass(frozen=True)
@@ -78,8 +131,9 @@ CURVES: dict[str, Curve] = {
     ),
     "sharp-log": Curve(
         "log_camera",
-        # (log2(x) + 9) / 15 above 2^-7, a tangent line below: 0 ... 1 holds -0.0026 ... 60.7
-        # (ACES 1.0 SDR Video is white by 16), linear 0 encodes to 0.037 and 0.18 to 0.435.
+        # (log2(x) + 9) / 15 above 2^-7, a tangent line below: code 0 ... 1 holds
+        # 2^-7 (1 - 2 ln 2) = -0.00302 ... 64 (ACES 1.0 SDR Video is white by 16), linear 0
+        # encodes to 0.037 and 0.18 to 0.435.  The config states the range OCIO evaluates.
         # Per channel, so a 1D LUT can carry it as the shaper of the 3D LUTs.
         {"base": 2.0, "logSideSlope": 1 / 15, "logSideOffset": 9 / 15,
          "linSideBreak": 0.0078125},
@@ -106,7 +160,11 @@ class SceneSpace:
     aliases
         Extra aliases.  A linear space also carries every alias :mod:`sharprgb.spaces` gives it.
     description
-        One sentence; ``None`` takes the linear space's.
+        One sentence; ``None`` takes the linear space's.  The config adds, for a log space,
+        the linear range its code values 0 to 1 hold (evaluated by OCIO), and the
+        :attr:`round_trip` it measures.
+    round_trip
+        Where float32 round trips miss :data:`ROUND_TRIP_GOAL`, the measured numbers.
     """
 
     space: str | None
@@ -117,6 +175,7 @@ class SceneSpace:
     encoding: str = "scene-linear"
     aliases: tuple[str, ...] = ()
     description: str | None = None
+    round_trip: RoundTrip | None = None
 
     @property
     def ocio_name(self) -> str:
@@ -146,7 +205,7 @@ SCENE_SPACES: tuple[SceneSpace, ...] = (
         categories=("file-io",), encoding="log", aliases=("log_sharp", "sharp_log"),
         description=(
             "Linear Sharp RGB through a per-channel log2 curve ((log2(x) + 9) / 15, linear "
-            "toe below 2^-7; 0 to 1 holds -0.0026 to 60.7): the shaper of the baked 3D LUTs."
+            "toe below 2^-7): the shaper of the baked 3D LUTs."
         ),
     ),
     SceneSpace("aces2065-1", family="ACES", categories=("file-io", "texture"),
@@ -157,6 +216,12 @@ SCENE_SPACES: tuple[SceneSpace, ...] = (
         categories=("file-io", "working-space"), encoding="log",
         aliases=("ACES - ACEScct", "acescct_ap1"),
         description="ACES AP1 primaries through the ACEScct log curve: the grading space.",
+        round_trip=RoundTrip(
+            6.5e-5, 5.6e-5, None,
+            "where a channel near the toe (code 0.16) meets one near code 1 (linear 222): the "
+            "float32 rounding of the bright channel in the AP1 and Sharp matrices, times the "
+            "toe's slope of 10.5",
+        ),
     ),
     SceneSpace("srgb", categories=("file-io", "working-space", "texture"),
                aliases=("lin_rec709_srgb", "lin_rec709", "Utility - Linear - Rec.709")),
@@ -178,6 +243,7 @@ SCENE_SPACES: tuple[SceneSpace, ...] = (
                  "Utility - Gamma 2.2 - Rec.709 - Texture", "Gamma 2.2 Rec.709 - Texture",
                  "g22_rec709_tx", "g22_rec709_scene"),
         description="Rec.709 primaries, D65 white, pure 2.2 power: older textures.",
+        round_trip=RoundTrip(5.1e-4, 6.0e-4, 4.7e-6, _POWER_NEAR_BLACK),
     ),
     SceneSpace("xyz", categories=("file-io",),
                aliases=("CIE XYZ-D65 - Scene-referred", "cie_xyz_d65_scene",
@@ -195,7 +261,8 @@ class DisplayDevice:
     """A display: its color space (matrix from XYZ-D65, then a curve) and its views.
 
     ``views`` are view-transform names, in the order the display lists them (``Raw`` is
-    added last); the tone-mapped one also gets an output color space.
+    added last); the tone-mapped one also gets an output color space.  ``round_trip``, as
+    for :class:`SceneSpace`, holds for the display's color space and its Un-tone-mapped view.
     """
 
     name: str
@@ -204,6 +271,7 @@ class DisplayDevice:
     aliases: tuple[str, ...]
     description: str
     views: tuple[str, ...] = ("Un-tone-mapped", "ACES 1.0 - SDR Video")
+    round_trip: RoundTrip | None = None
 
 
 #: The display-referred reference space (role ``cie_xyz_d65_interchange``).
@@ -261,10 +329,12 @@ DISPLAYS: tuple[DisplayDevice, ...] = (
                   "An Apple Display P3 screen: P3 primaries, D65 white, sRGB curve.",
                   ("Un-tone-mapped", "ACES 1.1 - SDR Video (P3 lim)")),
     DisplayDevice("Gamma 2.2 Rec.709 - Display", "srgb", "gamma2.2", ("g22_rec709_display",),
-                  "A Rec.709 monitor with a pure 2.2 power curve."),
+                  "A Rec.709 monitor with a pure 2.2 power curve.",
+                  round_trip=RoundTrip(1.2e-3, 1.2e-3, 4.7e-6, _POWER_NEAR_BLACK)),
     DisplayDevice("Rec.1886 Rec.709 - Display", "srgb", "gamma2.4",
                   ("rec1886_rec709_display", "g24_rec709_display"),
-                  "An HD video monitor: Rec.709 primaries, D65 white, BT.1886 (2.4 power)."),
+                  "An HD video monitor: Rec.709 primaries, D65 white, BT.1886 (2.4 power).",
+                  round_trip=RoundTrip(2.3e-3, 2.3e-3, 7.6e-6, _POWER_NEAR_BLACK)),
 )
 
 #: Viewing rules: name → encodings the rule matches.
@@ -335,4 +405,39 @@ GAMUT_COMPRESSION_LOOK = (
     "ACES 1.3 Reference Gamut Compression",
     "ACES-LMT - ACES 1.3 Reference Gamut Compression",
     "Compresses out-of-gamut scene values into AP1 (applied in ACES2065-1).",
+)
+
+
+@dataclass(frozen=True)
+class TextureInput:
+    """An RGB texture encoding that gets, per adaptation, an input space prefiltered for it.
+
+    Attributes
+    ----------
+    space
+        Key in :data:`sharprgb.spaces.COLOR_SPACES` of the texels once decoded.
+    name
+        The config's color space the texels are in; the prefiltered one is
+        ``"<name> - prefiltered for <light>"``.
+    alias
+        snake_case stem of the alias (``<alias>_prefiltered_<light>``).
+    curve
+        Key in :data:`CURVES` the texels are encoded with, or ``None`` for linear texels.
+    encoding
+        As in OCIO's built-in configs.
+    """
+
+    space: str
+    name: str
+    alias: str
+    curve: str | None = None
+    encoding: str = "scene-linear"
+
+
+#: RGB textures a host can prefilter at load time: Mallett & Yuksel 2019 upsampling is linear
+#: in RGB, so the upsample-then-integrate path of the palettes is one 3×3 matrix per light.
+TEXTURE_INPUTS: tuple[TextureInput, ...] = (
+    TextureInput("srgb", SRGB_TEXTURE, "srgb_texture", curve="srgb", encoding="sdr-video"),
+    TextureInput("srgb", COLOR_SPACES["srgb"].ocio_name, "lin_rec709"),
+    TextureInput("acescg", COLOR_SPACES["acescg"].ocio_name, "acescg"),
 )

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import hashlib
+import io
 import os
 import re
+import stat
+import zipfile
 from pathlib import Path
 
-from sharprgb.io_utils import atomic_write
+from sharprgb.io_utils import FIXED_ZIP_TIME, atomic_write
 
-__all__ = ["write_text", "publish_mode", "sha256_of", "slug"]
+__all__ = ["write_text", "archive_bytes", "write_archive", "publish_mode", "sha256_of", "slug"]
 
 
 def publish_mode(path: str | Path) -> None:
@@ -25,6 +28,43 @@ def write_text(path: str | Path, text: str) -> Path:
     with atomic_write(path) as handle:
         handle.write(text)
     publish_mode(path)
+    return path
+
+
+def archive_bytes(text: str, member: str = "config.ocio") -> bytes:
+    """An OCIO archive (``.ocioz``: a zip) holding ``text`` as ``member``, reproducibly.
+
+    The entry is stamped :data:`~sharprgb.io_utils.FIXED_ZIP_TIME` and carries Unix mode
+    0644 (a regular file), so the same text always gives the same bytes and an extracted
+    ``config.ocio`` is readable by everyone (``Config.archive()`` leaves mode 000).
+
+    Examples
+    --------
+    >>> info = zipfile.ZipFile(io.BytesIO(archive_bytes("x"))).getinfo("config.ocio")
+    >>> oct(stat.S_IMODE(info.external_attr >> 16)), info.date_time
+    ('0o644', (1980, 1, 1, 0, 0, 0))
+    """
+    entry = zipfile.ZipInfo(member, date_time=FIXED_ZIP_TIME)
+    entry.create_system = 3  # Unix, so that unzip and Python's tools read the mode below
+    entry.external_attr = (stat.S_IFREG | 0o644) << 16
+    entry.compress_type = zipfile.ZIP_DEFLATED
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        archive.writestr(entry, text.encode("utf-8"))
+    return buffer.getvalue()
+
+
+def write_archive(path: str | Path, text: str) -> Path:
+    """Write :func:`archive_bytes` of ``text`` to ``path`` (atomically); return the path.
+
+    A file that already holds those bytes is left untouched.
+    """
+    path = Path(path)
+    data = archive_bytes(text)
+    if not (path.is_file() and path.read_bytes() == data):
+        with atomic_write(path, "wb") as handle:
+            handle.write(data)
+        publish_mode(path)
     return path
 
 

@@ -73,14 +73,31 @@ def resolve_illuminants(names: Sequence[str | Illuminant]) -> list[Illuminant]:
         wanted = shipped_illuminant_names() if is_all else [name]
         for one in wanted:
             illuminant = get_illuminant(one)
-            if illuminant.name not in [i.name for i in out]:
+            same_name = next((i for i in out if i.name == illuminant.name), None)
+            if same_name is None:
                 out.append(illuminant)
+            elif not _same_light(same_name, illuminant):
+                raise SharpRGBError(
+                    f'two different illuminants are both called "{illuminant.name}" '
+                    f"({same_name.description}; {illuminant.description}): their palettes "
+                    "would get the same file names; rename one of them (its column or "
+                    "sample name, or the file where that names the spectrum)"
+                )
     if not out:
         raise SharpRGBError(
             "say which light dominates the scene: --illuminant A "
             "(several allowed, or --illuminants all)"
         )
     return out
+
+
+def _same_light(a: Illuminant, b: Illuminant) -> bool:
+    """Whether ``a`` and ``b`` are one light named twice (same samples, same power)."""
+    return a is b or (
+        a.wavelengths.shape == b.wavelengths.shape
+        and bool(np.array_equal(a.wavelengths, b.wavelengths))
+        and bool(np.array_equal(a.power, b.power))
+    )
 
 
 def resolve_spaces(names: Sequence[str]) -> list[ColorSpace]:

@@ -22,9 +22,10 @@ import OpenImageIO as oiio
 
 from sharprgb.colorimetry import display_white_XYZ
 from sharprgb.errors import SharpRGBError
-from sharprgb.io_utils import atomic_path
+from sharprgb.io_utils import atomic_path, without_write_time
 from sharprgb.palette.compute import Palette
 from sharprgb.palette.display import DisplayEncoder, clip_flags
+from sharprgb.spaces import exr_chromaticities as exr_chromaticities_of
 
 __all__ = [
     "ChartLayout",
@@ -90,10 +91,7 @@ def exr_chromaticities(palette: Palette) -> tuple[float, ...]:
     For the XYZ method the values are XYZ-like, so the CIE XYZ convention of the OpenEXR
     documentation is used (red (1, 0), green (0, 1), blue (0, 0), white (1/3, 1/3)).
     """
-    space = palette.space
-    if space.primaries is None:
-        return (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1 / 3, 1 / 3)
-    return tuple(float(v) for v in (*space.primaries.reshape(-1), *space.white_xy))
+    return exr_chromaticities_of(palette.space)
 
 
 def _white_in_space(palette: Palette) -> np.ndarray:
@@ -152,6 +150,7 @@ def write_exr_chart(palette: Palette, path: str | Path) -> Path:
 
 
 def _write(image: np.ndarray, spec: oiio.ImageSpec, path: str | Path) -> None:
+    without_write_time(spec)
     with atomic_path(path) as temp:
         output = oiio.ImageOutput.create(str(temp))
         if output is None or not output.open(str(temp), spec):
@@ -164,6 +163,7 @@ def _write(image: np.ndarray, spec: oiio.ImageSpec, path: str | Path) -> None:
 
 
 def _write_buffer(buffer: oiio.ImageBuf, path: str | Path, fmt) -> None:
+    without_write_time(buffer.specmod())
     with atomic_path(path) as temp:
         if not buffer.write(str(temp), fmt):
             raise SharpRGBError(f"cannot write {path}: {buffer.geterror()}")

@@ -225,7 +225,7 @@ def passthrough_colors(
     if space.key == "xyz":
         return XYZ / XYZ_D65
     white = display_white_XYZ(display_white, observer)
-    adaptation = matrix_adaptation(XYZ_D65, white, get_cat(cat))
+    adaptation = matrix_adaptation(XYZ_D65, white, get_cat(cat, space))
     return space.from_XYZ(XYZ @ adaptation.T)
 
 
@@ -249,7 +249,7 @@ def compute_palette(
     """
     illuminant = get_illuminant(illuminant)
     space = space if isinstance(space, ColorSpace) else get_space(space)
-    get_cat(cat)
+    get_cat(cat, space)
     observer_full = observer_name(observer)
     count = len(materials)
     rgb = np.full((count, 3), np.nan)

@@ -60,6 +60,12 @@ def _usda(palette, path, options):
     return write_usd(palette, path)
 
 
+def _cxf(palette, path, options):
+    from sharprgb.palette.cxf_writer import write_cxf
+
+    return write_cxf(palette, path)
+
+
 def _swatch_writer(name: str):
     def write(palette, path, options):
         from sharprgb.palette import swatches
@@ -119,6 +125,12 @@ FORMATS: dict[str, Format] = {
             _mtlx,
         ),
         Format("usda", ".usda", "USD: one UsdPreviewSurface material per swatch", _usda),
+        Format(
+            "cxf",
+            ".cxf",
+            "CxF3 (ISO 17972-1): spectra and prefiltered RGB (CustomColorSpace) per swatch",
+            _cxf,
+        ),
         Format(
             "ase",
             ".ase",

@@ -6,8 +6,10 @@ Each ``--materials`` argument is resolved, in this order, as:
 2. a shipped metal name (``gold``, ``silver``, ``copper``, ``Au``, ``gold-mcpeak``...);
 3. a shipped dataset name (``colorchecker``, ``babelcolor``, ``iso17321``, ``mgf``);
 4. a file: ``.json`` is an RGB-only list; a CSV whose header has ``n`` and ``k`` columns is a
-   metal table, one with ``r, g, b`` columns an RGB-only list; anything else is a measured
-   reflectance file read by :func:`sharprgb.datasets.load_materials`.
+   metal table, one with ``r, g, b`` columns an RGB-only list; a CxF3 file (``.cxf``, or XML
+   naming CxF) a swatch book (:mod:`~sharprgb.palette.cxf_inputs`, ``condition`` chooses
+   among its measurement conditions); anything else is a measured reflectance file read by
+   :func:`sharprgb.datasets.load_materials`.
 
 Names must be unique across all inputs: a clash is an error naming both inputs, because a
 palette with two "red" swatches cannot be imported into any host without one overwriting the
@@ -17,7 +19,7 @@ other.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -65,6 +67,8 @@ class Material:
         Metals only: the Fresnel reflectance at cos θ = 1/7, for the edge tint.
     rgb, rgb_space
         RGB-only materials: the linear input values and the key of their color space.
+    source_id
+        The material's identifier in its file, where the file has one (CxF ``Id``).
     """
 
     name: str
@@ -76,6 +80,7 @@ class Material:
     grazing_reflectance: np.ndarray | None = None
     rgb: np.ndarray | None = None
     rgb_space: str | None = None
+    source_id: str | None = None
 
     @property
     def spectral(self) -> bool:
@@ -159,7 +164,7 @@ def metal_material(metal: Metal, argument: str, name: str | None = None) -> Mate
     table_wl = metal.wavelengths
     if table_wl[0] > low or table_wl[-1] < high:
         raise InputError(
-            metal.source,
+            metal.path or metal.name,
             f"{metal.name} n,k table covers {table_wl[0]:g}-{table_wl[-1]:g} nm, "
             f"not {low:g}-{high:g} nm",
         )
@@ -214,7 +219,9 @@ def _metal_from_file(path: Path, argument: str) -> tuple[list[Material], Materia
     )
 
 
-def _resolve_one(argument: str, rgb_method: str) -> tuple[list[Material], MaterialInput]:
+def _resolve_one(
+    argument: str, rgb_method: str, condition: str | None = None
+) -> tuple[list[Material], MaterialInput]:
     text = argument.strip()
     if text.lower().startswith("metal:"):
         target = text[len("metal:") :].strip()
@@ -244,6 +251,8 @@ def _resolve_one(argument: str, rgb_method: str) -> tuple[list[Material], Materi
     if not path.is_file():
         raise InputError(path, "not a file")
     suffix = path.suffix.lower()
+    if suffix == ".cxf" or _looks_like_cxf(path):
+        return _cxf(path, argument, rgb_method, condition)
     if suffix == ".json":
         return _rgb(path, argument, rgb_method)
     if suffix in _TABLE_SUFFIXES:
@@ -276,8 +285,58 @@ def _measured(spectra, argument: str, kind: str) -> tuple[list[Material], Materi
     return materials, MaterialInput(argument, kind, spectra.source, spectra.names, spectra.notes)
 
 
+def _looks_like_cxf(path: Path) -> bool:
+    from sharprgb.readers.cxf import is_cxf
+
+    try:
+        with open(path, "rb") as handle:
+            return is_cxf(handle.read(4096))
+    except OSError:
+        return False
+
+
+def _cxf(
+    path: Path, argument: str, rgb_method: str, condition: str | None
+) -> tuple[list[Material], MaterialInput]:
+    from sharprgb.palette.cxf_inputs import read_cxf_swatches
+
+    spectra, entries, notes = read_cxf_swatches(path, condition)
+    materials = [
+        Material(
+            one.names[0],
+            "measured",
+            argument,
+            "spectral",
+            one.wavelengths,
+            one.values[0],
+            source_id=source_id,
+        )
+        for one, source_id in spectra
+    ]
+    rgb_materials = _rgb_materials([e for e, _ in entries], argument, rgb_method, path)
+    materials += [
+        replace(material, source_id=source_id)
+        for material, (_, source_id) in zip(rgb_materials, entries, strict=True)
+    ]
+    return materials, MaterialInput(
+        argument,
+        "CxF3 file",
+        str(path),
+        tuple(m.name for m in materials),
+        tuple(notes),
+        rgb_method if entries else None,
+    )
+
+
 def _rgb(path: Path, argument: str, rgb_method: str) -> tuple[list[Material], MaterialInput]:
     entries, notes = read_rgb_materials(path)
+    materials = _rgb_materials(entries, argument, rgb_method, path)
+    return materials, MaterialInput(
+        argument, "rgb file", str(path), tuple(e.name for e in entries), tuple(notes), rgb_method
+    )
+
+
+def _rgb_materials(entries, argument: str, rgb_method: str, path: Path) -> list[Material]:
     materials = []
     for entry in entries:
         if rgb_method == "passthrough":
@@ -305,12 +364,12 @@ def _rgb(path: Path, argument: str, rgb_method: str) -> tuple[list[Material], Ma
                 rgb_space=entry.space,
             )
         )
-    return materials, MaterialInput(
-        argument, "rgb file", str(path), tuple(e.name for e in entries), tuple(notes), rgb_method
-    )
+    return materials
 
 
-def gather_materials(arguments: Sequence[str], rgb_method: str = "mallett2019") -> MaterialSet:
+def gather_materials(
+    arguments: Sequence[str], rgb_method: str = "mallett2019", condition: str | None = None
+) -> MaterialSet:
     """Resolve every ``--materials`` argument and join them into one set with unique names.
 
     Parameters
@@ -322,6 +381,9 @@ def gather_materials(arguments: Sequence[str], rgb_method: str = "mallett2019") 
         rendering space only), ``mallett2019`` (spectral upsampling by Mallett & Yuksel's
         sRGB basis, then prefiltered) or ``jakob2019`` (Jakob & Hanika's sigmoid spectra,
         then prefiltered).
+    condition
+        CxF3 files: the measurement condition to read (``M0``-``M3`` or a
+        ``ColorSpecification`` Id) when a file holds several.
 
     Raises
     ------
@@ -342,7 +404,7 @@ def gather_materials(arguments: Sequence[str], rgb_method: str = "mallett2019") 
     inputs: list[MaterialInput] = []
     owner: dict[str, str] = {}
     for argument in arguments:
-        found, described = _resolve_one(str(argument), rgb_method)
+        found, described = _resolve_one(str(argument), rgb_method, condition)
         for material in found:
             if material.name in owner:
                 other = owner[material.name]

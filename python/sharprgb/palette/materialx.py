@@ -26,7 +26,7 @@ from sharprgb.errors import SharpRGBError
 from sharprgb.io_utils import atomic_path
 from sharprgb.palette.compute import Palette
 from sharprgb.palette.names import identifiers
-from sharprgb.spaces import COLOR_SPACES
+from sharprgb.spaces import COLOR_SPACES, get_space
 
 __all__ = [
     "SHADERS",
@@ -67,7 +67,7 @@ def materialx_space(space_key: str, fallback_space: str = "acescg") -> str:
     >>> materialx_space("srgb"), materialx_space("sharp"), materialx_space("xyz", "lin_rec709")
     ('srgb', 'acescg', 'srgb')
     """
-    name = COLOR_SPACES[space_key].materialx_name
+    name = get_space(space_key).materialx_name  # get_space: fit:FIT.json too
     if space_key != "xyz" and name in materialx_standard_colorspaces():
         return space_key
     by_materialx_name = {s.materialx_name: k for k, s in COLOR_SPACES.items() if s.materialx_name}

@@ -27,6 +27,7 @@ value exceeds 1, or ``#rrggbb``) or ``linear`` (scene-linear values in ``space``
 from __future__ import annotations
 
 import csv
+import io
 import json
 import re
 from dataclasses import dataclass
@@ -89,9 +90,13 @@ def _entry(path: Path, name, value, encoding: str, space: str, line: int | None)
         digits = match.group(1)
         value = [int(digits[i : i + 2], 16) for i in (0, 2, 4)]
         encoding = "srgb"
+    if isinstance(value, list | tuple) and any(
+            isinstance(v, bool) or not isinstance(v, int | float) for v in value):
+        raise InputError(path, "rgb must be three numbers (true/false, strings and lists are "
+                         "not RGB values)", line=line, field=name)
     try:
         rgb = np.array(value, dtype=np.float64).reshape(-1)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InputError(path, "rgb must be three numbers", line=line, field=name) from None
     if rgb.size != 3 or not np.all(np.isfinite(rgb)):
         raise InputError(path, "rgb must be three finite numbers", line=line, field=name)
@@ -121,10 +126,12 @@ def _entry(path: Path, name, value, encoding: str, space: str, line: int | None)
 
 
 def _read_json(path: Path, text: str) -> list[RGBEntry]:
-    try:
-        data = json.loads(text)
+    try:  # integers of any length become floats (inf past 1e308): no int-digits limit
+        data = json.loads(text, parse_int=float)
     except json.JSONDecodeError as error:
         raise InputError(path, f"not valid JSON: {error.msg}", line=error.lineno) from None
+    except RecursionError:
+        raise InputError(path, "JSON nested too deeply to be a material list") from None
     encoding, space = "srgb", "srgb"
     if isinstance(data, dict) and "materials" in data:
         encoding = data.get("encoding", encoding)
@@ -158,15 +165,32 @@ def _read_json(path: Path, text: str) -> list[RGBEntry]:
     return entries
 
 
+def _csv_records(path: Path, text: str) -> list[tuple[int, list[str]]]:
+    """(line, cells) of each non-blank, non-comment record; quoted cells may span lines.
+
+    The delimiter is the header's: tab, comma or semicolon, else runs of whitespace.
+    """
+    first = next((ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")),
+                 "")
+    delimiter = next((d for d in ("\t", ",", ";") if d in first), None)
+    if delimiter is None:
+        return [(number, line.split()) for number, line in enumerate(text.splitlines(), start=1)
+                if line.strip() and not line.lstrip().startswith("#")]
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter)
+    records, start = [], 1
+    try:
+        for row in reader:
+            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#"):
+                records.append((start, row))
+            start = reader.line_num + 1
+    except csv.Error as error:
+        raise InputError(path, f"not valid CSV: {error}", line=reader.line_num) from None
+    return records
+
+
 def _read_csv(path: Path, text: str) -> list[RGBEntry]:
-    lines = [
-        (i, line)
-        for i, line in enumerate(text.splitlines(), start=1)
-        if line.strip() and not line.lstrip().startswith("#")
-    ]
-    delimiter = "\t" if "\t" in lines[0][1] else ("," if "," in lines[0][1] else ";")
-    rows = list(csv.reader([line for _, line in lines], delimiter=delimiter))
-    header = [c.strip().lower() for c in rows[0]]
+    records = _csv_records(path, text)
+    header = [c.strip().lower() for c in records[0][1]]
     columns = {}
     for wanted, spellings in (
         ("name", ("name",)),
@@ -180,10 +204,19 @@ def _read_csv(path: Path, text: str) -> list[RGBEntry]:
             if spelling in header:
                 columns[wanted] = header.index(spelling)
                 break
+    missing = [c for c in ("name", "r", "g", "b") if c not in columns]
+    if missing:
+        raise InputError(path, f"the header needs name,r,g,b columns; no {', '.join(missing)}",
+                         line=records[0][0])
     entries = []
-    for (number, _), row in zip(lines[1:], rows[1:], strict=True):
-        if len(row) < len(header):
+    for number, row in records[1:]:
+        while len(row) > len(header) and not row[-1].strip():
+            row.pop()  # a trailing delimiter
+        if len(row) != len(header):
             raise InputError(path, f"expected {len(header)} fields, got {len(row)}", line=number)
+        if any(c in row[columns["name"]] for c in "\r\n"):
+            raise InputError(path, "a material name holds a line break; names must be one line",
+                             line=number, field="name")
         name = row[columns["name"]]
         values = []
         for channel in "rgb":

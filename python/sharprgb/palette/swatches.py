@@ -29,7 +29,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
-from sharprgb.io_utils import atomic_write
+from sharprgb.io_utils import FIXED_ZIP_TIME, atomic_write
 from sharprgb.palette.compute import Palette
 from sharprgb.palette.display import DisplayEncoder, clip_flags
 from sharprgb.palette.names import identifiers, unique
@@ -196,19 +196,24 @@ def _colorset_xml(swatches: SwatchSet) -> str:
     return "\n".join(out) + "\n"
 
 
+def _zip_entry(name: str) -> zipfile.ZipInfo:
+    """A zip entry stamped :data:`~sharprgb.io_utils.FIXED_ZIP_TIME`, not the write time."""
+    entry = zipfile.ZipInfo(name, date_time=FIXED_ZIP_TIME)
+    entry.external_attr = 0o644 << 16
+    return entry
+
+
 def write_kpl(swatches: SwatchSet, path: str | Path) -> Path:
     """Write a Krita palette (zip: mimetype, colorset.xml, profiles.xml) atomically."""
     with atomic_write(path, "wb") as handle:
         with zipfile.ZipFile(handle, "w") as archive:
-            archive.writestr(
-                zipfile.ZipInfo("mimetype"), KPL_MIMETYPE, compress_type=zipfile.ZIP_STORED
-            )
-            archive.writestr(
-                "colorset.xml", _colorset_xml(swatches), compress_type=zipfile.ZIP_DEFLATED
-            )
+            archive.writestr(_zip_entry("mimetype"), KPL_MIMETYPE,
+                             compress_type=zipfile.ZIP_STORED)
+            archive.writestr(_zip_entry("colorset.xml"), _colorset_xml(swatches),
+                             compress_type=zipfile.ZIP_DEFLATED)
             # Krita's built-in sRGB profile needs no ICC file; the manifest lists none.
             archive.writestr(
-                "profiles.xml",
+                _zip_entry("profiles.xml"),
                 '<?xml version="1.0" encoding="UTF-8"?>\n<Profiles/>\n',
                 compress_type=zipfile.ZIP_DEFLATED,
             )

@@ -14,9 +14,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade
 
-from sharprgb import __version__
+from sharprgb import __version__, interrupts
+
+with interrupts.deferred():  # usd-core's module loader would print and swallow a Ctrl-C
+    from pxr import Gf, Sdf, Usd, UsdGeom, UsdLux, UsdShade
 from sharprgb.io_utils import atomic_path
 from sharprgb.palette.compute import Palette
 from sharprgb.palette.names import identifiers
@@ -44,13 +46,13 @@ def usd_color_space(space_key: str) -> tuple[str, str]:
     >>> usd_color_space("acescg"), usd_color_space("sharp")
     (('acescg', 'lin_ap1_scene'), ('sharp', 'Linear Sharp RGB'))
     """
-    from sharprgb.spaces import COLOR_SPACES
+    from sharprgb.spaces import get_space
 
     if space_key == "xyz":
         return XYZ_FALLBACK, USD_COLOR_SPACES[XYZ_FALLBACK]
     if space_key in USD_COLOR_SPACES:
         return space_key, USD_COLOR_SPACES[space_key]
-    return space_key, COLOR_SPACES[space_key].ocio_name
+    return space_key, get_space(space_key).ocio_name  # fit:FIT.json too
 
 
 def _vec3(values: np.ndarray) -> Gf.Vec3f:
@@ -64,6 +66,10 @@ def build_stage(palette: Palette, stage: Usd.Stage) -> Usd.Stage:
     space = written.space
     root = UsdGeom.Scope.Define(stage, "/Palette").GetPrim()
     stage.SetDefaultPrim(root)
+    # A palette holds no geometry, but validators (usdchecker) and hosts want the stage's units
+    # and up axis said: USD's own fallbacks (centimetres, Y up), so nothing changes for a host.
+    UsdGeom.SetStageMetersPerUnit(stage, UsdGeom.LinearUnits.centimeters)
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
     if written_key not in USD_COLOR_SPACES:
         definition = Usd.ColorSpaceDefinitionAPI.Apply(root, identifiers([space.ocio_name])[0])
         primaries = space.primaries
@@ -133,8 +139,8 @@ def write_usd(palette: Palette, path: str | Path) -> Path:
     >>> stage.GetPrimAtPath("/Palette/Looks/gold").IsValid()
     True
     """
-    with atomic_path(path, suffix=".usda") as temp:
-        stage = Usd.Stage.CreateNew(str(temp))
+    with atomic_path(path, suffix=".usda") as temp, interrupts.deferred():
+        stage = Usd.Stage.CreateNew(str(temp))  # loads plugins: a Ctrl-C waits for the end
         build_stage(palette, stage)
         stage.GetRootLayer().Save()
     return Path(path)

@@ -1,4 +1,4 @@
-"""Read measured spectra from the files people bring: CSV, CGATS.17, X-Rite, Argyll, Ocean Optics.
+"""Read measured spectra from the files people bring: CSV, CGATS, X-Rite, Argyll, Ocean Optics, CxF.
 
 :func:`read_spectra` reads reflectances, :func:`read_illuminant_spectrum` one emission spectrum.
 Both detect the dialect from the content, never the file name, and raise
@@ -7,7 +7,6 @@ Both detect the dialect from the content, never the file name, and raise
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 from sharprgb.errors import InputError
@@ -15,13 +14,12 @@ from sharprgb.readers.cgats import IDENTIFIERS, parse_cgats
 from sharprgb.readers.common import Parsed, finish
 from sharprgb.readers.delimited import parse_delimited
 from sharprgb.readers.oceanoptics import BEGIN_MARK, parse_oceanoptics
-from sharprgb.spectra import SpectralSet
+from sharprgb.spectra import SpectralSet, check_reflectances
 
 __all__ = ["read_illuminant_spectrum", "read_spectra"]
 
 _CGATS_MARKERS = {"BEGIN_DATA_FORMAT", "BEGIN_DATA", "END_DATA", "NUMBER_OF_FIELDS",
                   "NUMBER_OF_SETS"}
-_LINE_BREAK = re.compile(r"\r\n|\r|\n")
 
 
 def _decode(data: bytes) -> tuple[str, str | None]:
@@ -37,6 +35,15 @@ def _decode(data: bytes) -> tuple[str, str | None]:
         return data.decode("latin-1"), "not UTF-8: decoded as Latin-1"
 
 
+def _split_lines(text: str) -> list[str]:
+    """``text`` split at CRLF, CR or LF (``str.split``: ten times faster than a regex)."""
+    if "\r" in text:
+        text = text.replace("\r\n", "\n")
+        if "\r" in text:
+            text = text.replace("\r", "\n")
+    return text.split("\n")
+
+
 def _parse(path: str | Path) -> Parsed:
     source = str(path)
     try:
@@ -44,13 +51,19 @@ def _parse(path: str | Path) -> Parsed:
     except OSError as error:
         raise InputError(source, f"cannot read the file: {error.strerror or error}") from None
     text, decoding = _decode(data)
-    lines = _LINE_BREAK.split(text)
-    tokens = [line.split(None, 1)[0] for line in lines if line.strip()]
-    if not tokens:
+    del data  # a large file: hold one copy at a time
+    # Substring searches run in C: only a file that holds a marker is scanned line by line.
+    marked = "_DATA" in text or "NUMBER_OF_" in text
+    ocean = BEGIN_MARK in text
+    lines = _split_lines(text)
+    del text
+    first = next((line.split(None, 1)[0] for line in lines if line.strip()), None)
+    if first is None:
         raise InputError(source, "the file is empty")
-    if tokens[0].rstrip() in IDENTIFIERS or _CGATS_MARKERS.intersection(tokens):
+    if first.rstrip() in IDENTIFIERS or marked and any(
+            line.split(None, 1)[0] in _CGATS_MARKERS for line in lines if line.strip()):
         parsed = parse_cgats(lines, source)
-    elif any(line.startswith(BEGIN_MARK) for line in lines):
+    elif ocean and any(line.startswith(BEGIN_MARK) for line in lines):
         parsed = parse_oceanoptics(lines, source)
     else:
         parsed = parse_delimited(lines, source)
@@ -59,15 +72,19 @@ def _parse(path: str | Path) -> Parsed:
     return parsed
 
 
-def read_spectra(path: str | Path) -> SpectralSet:
-    """Read reflectance spectra from a CSV, CGATS.17, X-Rite/ColorPort or ArgyllCMS file.
+def read_spectra(path: str | Path, condition: str | None = None) -> SpectralSet:
+    """Read reflectance spectra from a CSV, CGATS.17, X-Rite/ColorPort, ArgyllCMS or CxF3 file.
 
     Parameters
     ----------
     path
-        The file. Its dialect is detected from the content: CGATS-family files (``CGATS.17``,
+        The file. Its dialect is detected from the content: CxF3 XML (see
+        :mod:`sharprgb.readers.cxf`), CGATS-family files (``CGATS.17``,
         ``CTI3``, ``SPECT`` or X-Rite exports with ``BEGIN_DATA_FORMAT``), Ocean Optics
         SpectraSuite text, else delimited text (see :mod:`sharprgb.readers.delimited`).
+    condition
+        CxF3 only: the measurement condition (``M0``-``M3`` or a ``ColorSpecification`` Id)
+        when the file holds several.
 
     Returns
     -------
@@ -96,7 +113,22 @@ def read_spectra(path: str | Path) -> SpectralSet:
     >>> spectra.notes[-1]
     'values read as percent (100% of values > 1.5, largest 92): divided by 100'
     """
+    if _is_cxf_file(path):
+        from sharprgb.readers.cxf import cxf_spectral_set, read_cxf, select_condition
+
+        selection = select_condition(read_cxf(path), condition)
+        return check_reflectances(cxf_spectral_set(selection, str(path)))
     return finish(_parse(path), "reflectance")
+
+
+def _is_cxf_file(path: str | Path) -> bool:
+    from sharprgb.readers.cxf import is_cxf
+
+    try:
+        with open(path, "rb") as handle:
+            return is_cxf(handle.read(4096))
+    except OSError:
+        return False  # _parse reports it
 
 
 def read_illuminant_spectrum(path: str | Path) -> SpectralSet:
@@ -111,13 +143,17 @@ def read_illuminant_spectrum(path: str | Path) -> SpectralSet:
     Returns
     -------
     SpectralSet
-        One spectrum, values as written (no percent scaling, no cap): finite, non-negative and
-        not zero everywhere, on wavelengths that cover 400-700 nm.
+        One spectrum, values as written (no percent scaling, no cap) on wavelengths that cover
+        400-700 nm, as a spectroradiometer exports it: samples outside 360-830 nm are dropped
+        (one beyond each end kept for interpolation) and negative dark noise down to
+        :data:`~sharprgb.readers.common.DARK_NOISE_FRACTION` (5 %) of the peak is set to zero,
+        with one :class:`~sharprgb.errors.SharpRGBWarning` saying how many values.
 
     Raises
     ------
     InputError
-        As :func:`read_spectra`, and when the file holds more than one spectrum.
+        As :func:`read_spectra`; when the file holds more than one spectrum, a value more
+        negative than dark noise, or no power at all in 360-830 nm.
 
     Examples
     --------

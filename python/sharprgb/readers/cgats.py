@@ -53,19 +53,21 @@ def _keyword(line: str) -> tuple[str, str]:
 
 def _split(line: str, width: int, name_col: int | None) -> list[str] | None:
     """Split a data line into ``width`` fields: on tabs (names may hold spaces), else on
-    whitespace with ``"quoted"`` fields; ``None`` when neither gives ``width``.
+    whitespace with ``"quoted"`` fields; ``None`` when that does not give ``width``.
 
-    An unquoted name with spaces in field ``name_col`` is joined up again when the words that
-    overflow are all non-numbers (``dark skin``), so a stray extra number is never swallowed.
+    A line with a tab between fields is split on tabs only, never re-split on spaces: a row
+    with one value too many would otherwise let a name swallow a field and shift the spectrum.
+    Space-separated, an unquoted name with spaces in field ``name_col`` is joined up again when
+    the words that overflow are all non-numbers (``dark skin``), so a stray extra number is
+    never swallowed.
     """
-    if "\t" in line:
+    if "\t" in line.strip():
         cells = line.split("\t")
         while len(cells) > max(width, 1) and not cells[-1].strip():
             cells.pop()  # trailing tabs, as i1Pro exports write them
         cells = [c.strip() for c in cells]
         cells = [c[1:-1] if len(c) >= 2 and c[0] == c[-1] == '"' else c for c in cells]
-        if len(cells) == width:
-            return cells
+        return cells if len(cells) == width else None
     cells = split_quoted(line)
     extra = len(cells) - width
     if extra > 0 and name_col is not None and not any(
@@ -185,9 +187,10 @@ def parse_cgats(lines: list[str], path: str) -> Parsed:
     for lineno, text in rows:
         cells = _split(text, len(fields), name_col)
         if cells is None:
-            found = len(text.split("\t")) if "\t" in text else len(split_quoted(text))
+            tabbed = "\t" in text.strip()
+            found = len(text.strip().split("\t")) if tabbed else len(split_quoted(text))
             missing = fields[found] if found < len(fields) else "NUMBER_OF_FIELDS"
-            hint = "" if "\t" in text else " (quote names that contain spaces)"
+            hint = " (tab-separated)" if tabbed else " (quote names that contain spaces)"
             raise InputError(path, f"set has {found} fields, the format lists {len(fields)}"
                              + hint, line=lineno, field=missing)
         table.append(cells)

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import re
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from sharprgb.errors import InputError
+from sharprgb.errors import InputError, SharpRGBWarning
 from sharprgb.spectra import MAX_REFLECTANCE, REQUIRED_RANGE_NM, SpectralSet, check_reflectances
 
 __all__ = ["NumberReader", "Parsed", "finish", "wavelength_of_label", "split_quoted"]
@@ -137,6 +138,62 @@ def _first_bad(p: Parsed, bad: np.ndarray, kind: str, why: Callable[[float], str
         )
 
 
+#: Negative power down to this fraction of the spectrum's peak is a spectroradiometer's dark
+#: noise: clipped to zero with a warning.  Anything more negative is an error.
+DARK_NOISE_FRACTION = 0.05
+#: Where emission counts: the observers' range, over which sharprgb integrates.
+EMISSION_RANGE_NM = (360.0, 830.0)
+
+
+def _measured_power(p: Parsed) -> list[str]:
+    """Make a measured emission spectrum usable as it comes; return what was done, as notes.
+
+    Samples outside :data:`EMISSION_RANGE_NM` are dropped, except the nearest one beyond each
+    end (interpolation at the ends uses it); negative values within
+    :data:`DARK_NOISE_FRACTION` of the peak are set to zero, with one
+    :class:`~sharprgb.errors.SharpRGBWarning`; larger negatives, and a spectrum with no power
+    in the range, are an :class:`InputError`.
+    """
+    notes = []
+    low, high = EMISSION_RANGE_NM
+    wl = p.wavelengths
+    first = max(int(np.searchsorted(wl, low, side="left")) - 1, 0)
+    last = min(int(np.searchsorted(wl, high, side="right")), wl.size - 1)
+    keep = np.arange(first, last + 1)
+    if keep.size < wl.size:
+        notes.append(f"{wl.size - keep.size} samples outside {low:g}-{high:g} nm ignored "
+                     f"(measured {wl[0]:g}-{wl[-1]:g} nm)")
+    outside = np.ones(wl.size, dtype=bool)
+    outside[keep] = False
+    values = p.values
+    seen = (wl >= low) & (wl <= high)  # the samples the eye sees (beyond ones only if none)
+    seen = seen if np.any(seen) else ~outside
+    for i, name in enumerate(p.names):
+        row = values[i, keep]
+        peak = float(values[i, seen].max())
+        if peak <= 0:
+            raise InputError(p.path, f'spectrum "{name}" has no power in {low:g}-{high:g} nm, '
+                             "the range the eye sees: not a light source",
+                             line=p.name_lines[i], field=name)
+        floor = -DARK_NOISE_FRACTION * peak
+        _first_bad(p, (values < floor) & ~outside & (np.arange(len(p.names))[:, None] == i),
+                   "spectrum", lambda v, peak=peak: f"is {v:g}, more negative than dark noise "
+                   f"(-{DARK_NOISE_FRACTION:.0%} of the peak {peak:g}): power must not be negative")
+        negative = row < 0
+        if np.any(negative):
+            lowest = float(row.min())
+            message = (f"{p.path}: {int(negative.sum())} negative values in \"{name}\" (down to "
+                       f"{lowest:g}, {-lowest / peak:.2%} of the peak {peak:g}) read as dark noise"
+                       " and set to 0")
+            warnings.warn(message, SharpRGBWarning, stacklevel=2)
+            notes.append(message.split(": ", 1)[1])
+    p.values = np.clip(values[:, keep], 0.0, None)
+    p.wavelengths = wl[keep]
+    p.wavelength_labels = [p.wavelength_labels[j] for j in keep]
+    p.wavelength_lines = [p.wavelength_lines[j] for j in keep]
+    return notes
+
+
 #: Share of values above 1.5 from which a reflectance file is read as percent.
 PERCENT_SHARE = 0.1
 
@@ -153,7 +210,9 @@ def finish(p: Parsed, quantity: str) -> SpectralSet:
         :data:`PERCENT_SHARE` of the finite values exceed 1.5 (then divided by 100; a lone
         value above 1.5 in a 0-1 file is an error, not a unit); every value must then lie in
         [0, 1.5]. ``"power"``: relative spectral
-        power, kept as is; finite, non-negative, and not zero everywhere.
+        power as measured (see :func:`_measured_power`): finite; samples outside 360-830 nm
+        dropped, dark noise (negatives within :data:`DARK_NOISE_FRACTION` of the peak) set to
+        zero with a warning; some power in 360-830 nm.
     """
     if not p.names:
         raise InputError(p.path, "no spectra found in the file")
@@ -180,11 +239,7 @@ def finish(p: Parsed, quantity: str) -> SpectralSet:
         )
     else:
         _first_bad(p, ~np.isfinite(p.values), "spectrum", lambda v: "is not a number")
-        _first_bad(p, p.values < 0, "spectrum", lambda v: f"is {v:g}: power must not be negative")
-        for i, row in enumerate(p.values):
-            if not np.any(row > 0):
-                raise InputError(p.path, f'spectrum "{p.names[i]}" is zero at every wavelength',
-                                 line=p.name_lines[i], field=p.names[i])
+        notes += _measured_power(p)
     spectra = SpectralSet(
         tuple(p.names), p.wavelengths, p.values, p.path, tuple(notes), tuple(p.name_lines),
         {"dialect": p.dialect, **p.metadata},

@@ -175,7 +175,7 @@ def camera_rays(scene: Scene, width: int, height: int) -> tuple[np.ndarray, np.n
     """
     camera = scene.camera
     pose = camera.pose()
-    tan_half = math.tan(math.radians(camera.fov) / 2)
+    tan_half = math.tan(math.radians(camera.fov_y) / 2)
     columns = (2 * (np.arange(width) + 0.5) / width - 1) * tan_half * (width / height)
     rows = (1 - 2 * (np.arange(height) + 0.5) / height) * tan_half
     x, y = np.meshgrid(columns, rows)
@@ -214,7 +214,7 @@ class VisibilityRasterizer:
             node = self.scene.add(pyrender.Mesh([primitive]))
             self.seg_node_map[node] = (index + 1, 0, 0)
         self.camera = pyrender.PerspectiveCamera(
-            yfov=math.radians(camera.fov), aspectRatio=width / height,
+            yfov=math.radians(camera.fov_y), aspectRatio=width / height,
             znear=camera.znear, zfar=camera.zfar,
         )
         self.camera_node = self.scene.add(self.camera, pose=camera.pose())

@@ -18,17 +18,20 @@ import numpy as np
 
 from sharprgb.errors import SharpRGBError
 from sharprgb.io_utils import atomic_path, atomic_write, ensure_writable_dir
+from sharprgb.render.report_table import label as _label
+from sharprgb.render.report_table import table_html as _markdown_table_html
+from sharprgb.render.report_table import table_markdown
 from sharprgb.render.validate import (
     EXACTNESS_THRESHOLD,
     PAPER_TABLE1,
-    PAPER_TABLE1_AVERAGE,
     ValidationResult,
 )
-from sharprgb.spaces import get_space
+from sharprgb.spaces import XYZ_CHROMATICITIES, exr_chromaticities, get_space
 
 __all__ = [
     "DISPLAY",
     "DE_SCALE_MAX",
+    "XYZ_CHROMATICITIES",
     "find_ocio_config",
     "DisplayPipeline",
     "chromaticities",
@@ -42,15 +45,6 @@ __all__ = [
 DISPLAY = "sRGB - Display"
 #: Top of the ΔE false-color scale (values above are shown at the top color).
 DE_SCALE_MAX = 10.0
-#: OpenEXR's convention for CIE XYZ images: primaries on the axes, equal-energy white.
-XYZ_CHROMATICITIES = (1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1 / 3, 1 / 3)
-
-_SPACE_LABELS = {"xyz": "XYZ", "srgb": "sRGB", "sharp": "Sharp", "acescg": "ACEScg",
-                 "rec2020": "Rec.2020", "p3-d65": "P3-D65", "aces2065-1": "ACES2065-1"}
-
-
-def _label(space: str) -> str:
-    return _SPACE_LABELS.get(space, space)
 
 
 def find_ocio_config(explicit: str | os.PathLike | None = None):
@@ -118,11 +112,7 @@ class DisplayPipeline:
 
 def chromaticities(space: str) -> tuple[float, ...]:
     """OpenEXR ``chromaticities`` (R, G, B, white xy) of a rendering space."""
-    color_space = get_space(space)
-    if color_space.primaries is None:
-        return XYZ_CHROMATICITIES
-    values = [*np.asarray(color_space.primaries).reshape(-1), *color_space.white_xy]
-    return tuple(float(v) for v in values)
+    return exr_chromaticities(space)
 
 
 def write_exr(path: Path, pixels: np.ndarray, space: str, pixel_type: str = "half") -> None:
@@ -501,97 +491,3 @@ def _gamut_plot(plt, path: Path) -> None:
     axis.legend(fontsize=7, loc="lower right")
     axis.set_title("Sharp vs sRGB primaries, CIE 1976 u′v′ (cf. the paper's Figure 1)")
     _save(plt, figure, path)
-
-
-def _ward_groups(result: ValidationResult) -> list[tuple[str, str, str | None]]:
-    return list(dict.fromkeys((r.lighting, r.method, r.dominant) for r in result.rows))
-
-
-def _cell(result: ValidationResult, group, space: str, with_paper: bool) -> str:
-    try:
-        row = result.row(*group, space)
-    except KeyError:
-        return "–"
-    text = f"{row.de94_p50:.1f} / {row.de94_p98:.1f}"
-    paper = PAPER_TABLE1.get(group, {}).get(space) if with_paper else None
-    if paper is not None:
-        text += f" ({paper[0]:.1f} / {paper[1]:.1f})"
-    return text
-
-
-def _average(result: ValidationResult, space: str) -> tuple[float, float]:
-    rows = [r for r in result.rows if r.space == space]
-    return (float(np.mean([r.de94_p50 for r in rows])), float(np.mean([r.de94_p98 for r in rows])))
-
-
-def _average_cell(result: ValidationResult, space: str, with_paper: bool) -> str:
-    p50, p98 = _average(result, space)
-    text = f"{p50:.1f} / {p98:.1f}"
-    if with_paper and space in PAPER_TABLE1_AVERAGE:
-        paper = PAPER_TABLE1_AVERAGE[space]
-        text += f" ({paper[0]:.1f} / {paper[1]:.1f})"
-    return text
-
-
-def _group_label(group) -> tuple[str, str]:
-    lighting, method, dominant = group
-    if dominant is not None and lighting == "both":
-        return lighting, f"{method}, {dominant} dominant"
-    return lighting, method
-
-
-def table_markdown(result: ValidationResult) -> str:
-    """``table.md``: the paper's Table 1 layout, our ΔE94 (50 % / 98 %) beside the paper's."""
-    with_paper = result.scene == "ward2002"
-    spaces = list(result.spaces)
-    header = "| lighting | method | " + " | ".join(_label(s) for s in spaces) + " |"
-    lines = [
-        f"# ΔE*94 against the spectral reference — scene `{result.scene}`",
-        "",
-        f"{result.resolution[0]}×{result.resolution[1]} pixels, {result.bands} spectral bands; "
-        "each cell is the 50th / 98th percentile over all pixels"
-        + (", the paper's Table 1 in brackets (path-traced, with interreflections; ours is "
-           "direct light with shadows plus one mirror bounce)." if with_paper else "."),
-        "",
-        header,
-        "|" + "---|" * (len(spaces) + 2),
-    ]
-    for group in _ward_groups(result):
-        lighting, method = _group_label(group)
-        cells = [_cell(result, group, s, with_paper) for s in spaces]
-        lines.append(f"| {lighting} | {method} | " + " | ".join(cells) + " |")
-    averages = [_average_cell(result, space, with_paper) for space in spaces]
-    lines.append("| | average | " + " | ".join(averages) + " |")
-    exact = result.exactness
-    verdict = {True: "below the", False: "ABOVE the", None: "(coarse bands: not checked against "
-               "the)"}[exact["passed"]]
-    lines += [
-        "",
-        f"Exactness (single illuminant or dominant-only light, not gold): worst ΔE94 = "
-        f"{exact['worst_de94']:.1e}, {verdict} {exact['threshold_de94']:g} bound.",
-        "",
-    ]
-    if with_paper:
-        lines += [
-            "The paper's printed average row is used as printed (its XYZ and sRGB 50 % cells "
-            "differ from the mean of its seven rows: 5.2 and 2.5).",
-            "",
-        ]
-    return "\n".join(lines)
-
-
-def _markdown_table_html(result: ValidationResult) -> str:
-    with_paper = result.scene == "ward2002"
-    spaces = list(result.spaces)
-    rows = ["<table><tr><th>lighting</th><th>method</th>"
-            + "".join(f"<th>{_label(s)}</th>" for s in spaces) + "</tr>"]
-    for group in _ward_groups(result):
-        lighting, method = _group_label(group)
-        rows.append(f"<tr><td class='l'>{html.escape(lighting)}</td><td class='l'>"
-                    f"{html.escape(method)}</td>"
-                    + "".join(f"<td>{_cell(result, group, s, with_paper)}</td>" for s in spaces)
-                    + "</tr>")
-    rows.append("<tr><td></td><td class='l'>average</td>"
-                + "".join(f"<td>{_average_cell(result, s, with_paper)}</td>" for s in spaces)
-                + "</tr></table>")
-    return "\n".join(rows)

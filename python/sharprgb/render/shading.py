@@ -16,8 +16,10 @@ The spectral path builds the radiance ``L(λ)`` of every pixel on the spectral g
 integrates it against the CIE colour-matching functions, chunk by chunk; gold uses the exact
 Fresnel equations per wavelength.  The RGB path multiplies three-component colors; gold's
 color is its prefiltered (or naive) normal-incidence reflectance ``F0`` and its angle
-dependence Schlick's ``F0 + (1 - F0)(1 - cos θ)^5`` per channel (an RGB renderer has no n, k;
-Schlick is what RGB renderers use).
+dependence Schlick's ``F0 + (1 - F0)(1 - cos θ)^5`` per channel, the curve most RGB renderers
+put on a metal's base color.  (RGB renderers that take a per-channel n, k, such as Mitsuba's
+and pbrt's conductors, are given one fitted to the prefiltered Fresnel curve over angle:
+:attr:`RGBTables.fresnel` holds that curve, and the Mitsuba backend fits it.)
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from sharprgb.metals import fresnel_conductor, normal_incidence_reflectance
 from sharprgb.prefilter import (
     Prefilter,
     light_colors,
+    light_group_transform,
     naive_light_color,
     naive_reflectance_colors,
 )
@@ -46,6 +49,7 @@ from sharprgb.render.geometry import ViewGeometry
 from sharprgb.render.scene import Scene
 
 __all__ = [
+    "FRESNEL_COS",
     "PAPER_BANDS_RANGE",
     "SpectralTables",
     "RGBTables",
@@ -56,6 +60,8 @@ __all__ = [
     "render_rgb",
     "dielectric_index",
     "schlick",
+    "tabulated_fresnel",
+    "CONDUCTOR_MODELS",
     "SPECULAR_NONE",
     "SPECULAR_DIELECTRIC",
     "SPECULAR_CONDUCTOR",
@@ -65,6 +71,9 @@ __all__ = [
 PAPER_BANDS_RANGE = (380.0, 720.0)
 
 SPECULAR_NONE, SPECULAR_DIELECTRIC, SPECULAR_CONDUCTOR = 0, 1, 2
+
+#: cos θ of the incidence angles a conductor's Fresnel curve is tabulated at (grazing to normal).
+FRESNEL_COS = np.linspace(0.0, 1.0, 91)
 
 
 def dielectric_index(f0: float) -> float:
@@ -272,8 +281,11 @@ def render_spectral(
 class RGBTables:
     """Per-surface colors and per-light colors of one RGB render.
 
-    ``diffuse`` (surfaces + 1, 3) already includes the diffuse weight; ``f0`` (surfaces + 1,
-    3) is a conductor's normal-incidence color, ``eta`` a plastic coat's index.
+    ``diffuse`` (surfaces + 1, 3) already includes the diffuse weight; ``reflectance`` is the
+    same color without it (what a renderer's own plastic model takes); ``f0`` (surfaces + 1,
+    3) is a conductor's normal-incidence color, ``eta`` a plastic coat's index; ``fresnel``
+    (surfaces + 1, angles, 3) a conductor's spectral Fresnel reflectance at ``fresnel_cos``
+    (cos θ of incidence), put through the same colors as its materials.
     """
 
     space: str
@@ -284,6 +296,16 @@ class RGBTables:
     specular_kind: np.ndarray
     eta: np.ndarray
     f0: np.ndarray
+    reflectance: np.ndarray | None = None
+    fresnel_cos: np.ndarray | None = None
+    fresnel: np.ndarray | None = None
+    cat: str = "sharp"
+    scene_white: tuple[float, ...] = ()
+
+    @property
+    def key(self) -> tuple:
+        """What fixes the material colors: space, method, dominant, white balance."""
+        return (self.space, self.method, self.dominant, self.cat, self.scene_white)
 
 
 def rgb_tables(
@@ -294,46 +316,65 @@ def rgb_tables(
     display_white: str = "D65",
     cat: str = "sharp",
     observer: str = "1931",
+    scene_white: np.ndarray | None = None,
 ) -> RGBTables:
-    """Colors for an RGB render in ``space`` by ``method`` (``prefiltered`` or ``naive``).
+    """Colors for an RGB render in ``space`` by ``method``.
 
-    Prefiltered colors come from :class:`sharprgb.prefilter.Prefilter` for the ``dominant``
-    illuminant, lights from :func:`~sharprgb.prefilter.light_colors`; naive ones from
-    :func:`~sharprgb.prefilter.naive_reflectance_colors` and
-    :func:`~sharprgb.prefilter.naive_light_color`.  A conductor's ``F0`` is its spectral
-    normal-incidence reflectance (from n, k on the integration grid) put through the same.
+    ``prefiltered`` colors come from :class:`sharprgb.prefilter.Prefilter` for the
+    ``dominant`` illuminant, lights from :func:`~sharprgb.prefilter.light_colors`; ``naive``
+    ones from :func:`~sharprgb.prefilter.naive_reflectance_colors` and
+    :func:`~sharprgb.prefilter.naive_light_color`; ``groups`` are one per-illuminant light
+    group's (:func:`~sharprgb.prefilter.light_group_transform`): materials prefiltered for
+    ``dominant``, balanced from ``scene_white``, and only the lamps of that spectrum lit.  A
+    conductor's ``F0`` is its spectral normal-incidence reflectance (from n, k on the
+    integration grid) put through the same.
     """
-    if method not in ("prefiltered", "naive"):
-        raise SharpRGBError(f'method must be "prefiltered" or "naive", not "{method}"')
-    if method == "prefiltered" and dominant is None:
-        raise SharpRGBError("a prefiltered render needs a dominant illuminant")
+    if method not in ("prefiltered", "naive", "groups"):
+        raise SharpRGBError(
+            f'method must be "prefiltered", "naive" or "groups", not "{method}"')
+    if method in ("prefiltered", "groups") and dominant is None:
+        raise SharpRGBError(f"a {method} render needs a dominant illuminant")
+    if method == "groups" and scene_white is None:
+        raise SharpRGBError("a light-group render needs the scene white it is balanced from")
     illuminants = [light.illuminant for light in scene.lights]
     fine, _, _ = spectral_grid(scene)
+    if method == "groups":
+        transform, group_light = light_group_transform(dominant, scene_white, space,
+                                                       display_white, cat, observer)
 
     def color(wavelengths: np.ndarray, reflectance: np.ndarray) -> np.ndarray:
         if method == "naive":
             return naive_reflectance_colors(reflectance, wavelengths, space, observer)
         prefilter = Prefilter.build(wavelengths, dominant, space, display_white, cat, observer)
+        if method == "groups":
+            return prefilter.xyz(reflectance) @ transform.T / group_light
         return prefilter.apply(reflectance)
 
     if method == "naive":
         lights = np.array([naive_light_color(i, space, observer) for i in illuminants])
+    elif method == "groups":
+        lights = np.array([group_light if i.name == dominant.name else np.zeros(3)
+                           for i in illuminants])
     else:
         lights = light_colors(illuminants, dominant, space, display_white, cat, observer)
     surfaces = scene.surfaces
     count = len(surfaces) + 1
     diffuse = np.zeros((count, 3))
+    reflectance = np.zeros((count, 3))
     kind = np.zeros(count, dtype=np.int64)
     eta = np.ones(count)
     f0 = np.zeros((count, 3))
+    fresnel = np.zeros((count, FRESNEL_COS.size, 3))
     for index, surface in enumerate(surfaces):
         material = scene.materials[surface.material]
         if material.kind == "conductor":
             kind[index] = SPECULAR_CONDUCTOR
             n, k = material.metal.nk_at(fine)
             f0[index] = color(fine, normal_incidence_reflectance(n, k))
+            fresnel[index] = color(fine, fresnel_conductor(n, k, FRESNEL_COS[:, None]))
             continue
-        diffuse[index] = color(material.wavelengths, material.reflectance) * (1 - material.specular)
+        reflectance[index] = color(material.wavelengths, material.reflectance)
+        diffuse[index] = reflectance[index] * (1 - material.specular)
         if material.kind == "plastic":
             kind[index] = SPECULAR_DIELECTRIC
             eta[index] = dielectric_index(material.specular)
@@ -346,11 +387,44 @@ def rgb_tables(
         specular_kind=kind,
         eta=eta,
         f0=f0,
+        reflectance=reflectance,
+        fresnel_cos=FRESNEL_COS,
+        fresnel=fresnel,
+        cat=cat,
+        scene_white=() if method != "groups" else tuple(float(v) for v in scene_white),
     )
 
 
-def render_rgb(view: ViewGeometry, tables: RGBTables, lights: tuple[int, ...]) -> np.ndarray:
-    """An RGB render (P, 3) in the tables' space, with the lights ``lights`` on."""
+#: How an RGB render colors a conductor's reflection over angle.
+CONDUCTOR_MODELS = ("schlick", "fresnel-table")
+
+
+def tabulated_fresnel(tables: RGBTables, surfaces: np.ndarray, cos_theta: np.ndarray
+                      ) -> np.ndarray:
+    """A conductor's prefiltered spectral Fresnel curve, interpolated at ``cos_theta``.
+
+    The curve a renderer can take as a 1D texture over cos θ (the add-on's node option): at
+    each tabulated angle, the metal's spectral reflectance put through the same prefilter as
+    every material, so its angle dependence follows n(λ), k(λ), not Schlick's curve.
+    """
+    out = np.empty((len(surfaces), 3))
+    for channel in range(3):
+        for surface in np.unique(surfaces):
+            rows = surfaces == surface
+            out[rows, channel] = np.interp(np.clip(cos_theta[rows], 0, 1), tables.fresnel_cos,
+                                           tables.fresnel[surface, :, channel])
+    return out
+
+
+def render_rgb(view: ViewGeometry, tables: RGBTables, lights: tuple[int, ...],
+               conductor_model: str = "schlick") -> np.ndarray:
+    """An RGB render (P, 3) in the tables' space, with the lights ``lights`` on.
+
+    ``conductor_model`` is ``schlick`` (Schlick's curve on the prefiltered normal-incidence
+    color, what most RGB renderers do) or ``fresnel-table`` (:func:`tabulated_fresnel`).
+    """
+    if conductor_model not in CONDUCTOR_MODELS:
+        raise SharpRGBError(f"conductor model must be one of {', '.join(CONDUCTOR_MODELS)}")
     mask = _light_mask(view.direct.shape[1], lights)
     colors = tables.light_colors * mask[:, None]
     surface = view.primary.surface
@@ -364,7 +438,11 @@ def render_rgb(view: ViewGeometry, tables: RGBTables, lights: tuple[int, ...]) -
         fresnel[dielectric] = fresnel_conductor(
             tables.eta[surface_m[dielectric]], 0.0, cos_view[dielectric]
         )[:, None]
-        fresnel[conductor] = schlick(tables.f0[surface_m[conductor]], cos_view[conductor])
+        if conductor_model == "schlick":
+            fresnel[conductor] = schlick(tables.f0[surface_m[conductor]], cos_view[conductor])
+        else:
+            fresnel[conductor] = tabulated_fresnel(tables, surface_m[conductor],
+                                                   cos_view[conductor])
         reflected = tables.diffuse[view.reflected.surface] * (
             view.reflected_direct @ colors
         ) / math.pi

@@ -7,7 +7,12 @@ reference is rendered once; then, in every rendering space, the scene is rendere
   white-balanced *after* rendering by a Sharp von Kries step from the lighting's white;
 * **prefiltered**, once for each distinct illuminant of the lighting as the dominant one:
   materials and lights from :mod:`sharprgb.prefilter`, white-balanced *before* rendering
-  (``xyz``: after, from the dominant's white, as the paper's XYZ method prescribes).
+  (``xyz``: after, from the dominant's white, as the paper's XYZ method prescribes);
+* **groups** (prefiltered, per-illuminant light groups), for a lighting of several spectra:
+  one render per spectrum with only its lamps on and the materials prefiltered for it, all
+  balanced from the lighting's combined white
+  (:func:`sharprgb.prefilter.light_group_transform`), summed; direct light is then exact
+  under every lamp.
 
 The white a naive render with several lights is balanced from is their *combined* white: the
 XYZ of their unit-luminance spectra weighted by luminous power (the white a camera would
@@ -33,17 +38,11 @@ import numpy as np
 from sharprgb.colorimetry import display_white_XYZ, white_XYZ
 from sharprgb.errors import SharpRGBError
 from sharprgb.illuminants import Illuminant
-from sharprgb.prefilter import display_matrix
-from sharprgb.render.geometry import ViewGeometry, compute_view
+from sharprgb.prefilter import ADAPT_IN_SPACE, display_matrix, get_cat
+from sharprgb.render.backends import Backend, PyrenderBackend
 from sharprgb.render.scene import Lighting, Scene
-from sharprgb.render.shading import (
-    SPECULAR_CONDUCTOR,
-    render_rgb,
-    render_spectral,
-    rgb_tables,
-    spectral_tables,
-)
-from sharprgb.spaces import get_space
+from sharprgb.render.shading import rgb_tables
+from sharprgb.spaces import get_space, matrix_adaptation
 
 __all__ = [
     "DEFAULT_SPACES",
@@ -117,6 +116,8 @@ class Case:
     @property
     def label(self) -> str:
         """Human label: ``prefiltered, A dominant``."""
+        if self.method == "groups":
+            return "prefiltered, per-illuminant groups"
         if self.dominant is None:
             return self.method
         return f"{self.method}, {self.dominant.name} dominant"
@@ -135,6 +136,7 @@ class Row:
     de2000_p50: float
     de2000_p98: float
     de94_max: float
+    adapt_in: str = "sharp"
 
 
 @dataclass(eq=False)
@@ -152,9 +154,33 @@ class ValidationResult:
     spectral: dict
     by_surface: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
+    settings: dict = field(default_factory=lambda: {"backend": "pyrender"})
+    noise_floor: dict | None = None
+    conductor_fits: list = field(default_factory=list)
+
+    @property
+    def backend(self) -> str:
+        """The renderer that made the images."""
+        return self.settings.get("backend", "pyrender")
 
     def to_json(self) -> dict:
-        """The ``results.json`` document (no timings, so two runs give identical files)."""
+        """The ``results.json`` document.
+
+        The deterministic pyrender backend's has no timings, so two runs give identical
+        files; a path-traced backend's adds its settings, noise floor, conductor fits and
+        per-row timings.
+        """
+        if self.backend == "pyrender":
+            return self._common_json()
+        return {
+            **self._common_json(),
+            **self.settings,
+            "noise_floor": self.noise_floor,
+            "conductor_fits": self.conductor_fits,
+            "timings": self.timings,
+        }
+
+    def _common_json(self) -> dict:
         return {
             "scene": self.scene,
             "resolution": list(self.resolution),
@@ -168,14 +194,15 @@ class ValidationResult:
             "by_surface": self.by_surface,
         }
 
-    def row(self, lighting: str, method: str, dominant: str | None, space: str) -> Row:
+    def row(self, lighting: str, method: str, dominant: str | None, space: str,
+            adapt_in: str = "sharp") -> Row:
         """The row for one comparison."""
         for row in self.rows:
-            if (row.lighting, row.method, row.dominant, row.space) == (
-                lighting, method, dominant, space
+            if (row.lighting, row.method, row.dominant, row.space, row.adapt_in) == (
+                lighting, method, dominant, space, adapt_in
             ):
                 return row
-        raise KeyError((lighting, method, dominant, space))
+        raise KeyError((lighting, method, dominant, space, adapt_in))
 
 
 def _slug(text: str) -> str:
@@ -194,7 +221,7 @@ def combined_white(
 
 
 def comparison_cases(scene: Scene, observer: str = "1931") -> list[Case]:
-    """Naive, then prefiltered with each distinct illuminant as dominant, per lighting."""
+    """Per lighting: naive, prefiltered with each distinct illuminant as dominant, groups."""
     names = [light.name for light in scene.lights]
     cases = []
     for lighting in scene.lightings:
@@ -211,7 +238,20 @@ def comparison_cases(scene: Scene, observer: str = "1931") -> list[Case]:
             seen.append(illuminant.name)
             cases.append(Case(lighting, indices, "prefiltered", illuminant,
                               white_XYZ(illuminant, observer)))
+        if len(kinds) > 1:
+            cases.append(Case(lighting, indices, "groups", None,
+                              combined_white(scene, indices, observer), "combined"))
     return cases
+
+
+def light_groups(scene: Scene, light_indices: Sequence[int]) -> list[tuple[Illuminant,
+                                                                              tuple[int, ...]]]:
+    """The lamps of ``light_indices`` grouped by spectrum: (illuminant, its lamps), in order."""
+    groups: dict[str, tuple[Illuminant, list[int]]] = {}
+    for index in light_indices:
+        illuminant = scene.lights[index].illuminant
+        groups.setdefault(illuminant.name, (illuminant, []))[1].append(index)
+    return [(illuminant, tuple(lamps)) for illuminant, lamps in groups.values()]
 
 
 def _lab(XYZ: np.ndarray, white_Y: float, display_white: np.ndarray) -> np.ndarray:
@@ -237,13 +277,6 @@ def _stats(values: np.ndarray) -> dict:
             "de94_max": float(values.max())}
 
 
-def _pixel_lights(view: ViewGeometry) -> np.ndarray:
-    """(P, lights) bool: which lights reach the eye through each pixel (directly or mirrored)."""
-    lit = view.direct > 0
-    lit[view.mirror] |= view.reflected_direct > 0
-    return lit
-
-
 def _check_spaces(spaces: Sequence[str]) -> tuple[str, ...]:
     keys = []
     for name in spaces:
@@ -262,6 +295,27 @@ def _check_spaces(spaces: Sequence[str]) -> tuple[str, ...]:
 
 ImageSink = Callable[..., None]
 
+#: White-balance variants of the prefiltered method: von Kries in Sharp (the paper's), or in
+#: the rendering space's own primaries (``space``, for the spaces where the two differ).
+ADAPT_IN = ("sharp", ADAPT_IN_SPACE)
+
+
+def _adapt_variants(space: str, adapt_in: Sequence[str]) -> list[str]:
+    """The white balances a prefiltered render in ``space`` is compared with."""
+    variants = []
+    for adapt in adapt_in:
+        if adapt == ADAPT_IN_SPACE and space in ("sharp", "xyz"):
+            continue  # Sharp's own primaries are Sharp; XYZ is balanced after rendering
+        variants.append(adapt)
+    return variants
+
+
+def _delta_e_stats(de94: np.ndarray, de2000: np.ndarray) -> dict:
+    p94 = np.percentile(de94, [50, 98])
+    p2000 = np.percentile(de2000, [50, 98])
+    return {"de94_p50": float(p94[0]), "de94_p98": float(p94[1]),
+            "de2000_p50": float(p2000[0]), "de2000_p98": float(p2000[1])}
+
 
 def run_validation(
     scene: Scene,
@@ -272,6 +326,8 @@ def run_validation(
     observer: str = "1931",
     image_sink: ImageSink | None = None,
     progress=None,
+    backend: Backend | None = None,
+    adapt_in: Sequence[str] = ("sharp",),
 ) -> ValidationResult:
     """Render ``scene`` spectrally and in RGB and measure every comparison.
 
@@ -280,10 +336,10 @@ def run_validation(
     scene
         A loaded scene (:func:`sharprgb.render.scene.load_scene`).
     resolution
-        Image width in pixels (height from the camera's aspect).
+        Image width in pixels (height from the camera's aspect), for the default backend.
     bands
         ``None``: the spectral reference uses every sample of the 1 nm integration grid;
-        ``N``: N box bands over 380-720 nm (69 is the paper's sampling).
+        ``N``: N box bands over 380-720 nm (69 is the paper's sampling); default backend.
     spaces
         Rendering spaces to compare (keys or names from :mod:`sharprgb.spaces`).
     image_sink
@@ -292,6 +348,12 @@ def run_validation(
         and every render (``kind="render"``), so a report can write them as they come.
     progress
         Optional object with ``start(name, total)`` and ``advance(amount=1)``.
+    backend
+        The renderer (:mod:`sharprgb.render.backends`); default
+        :class:`~sharprgb.render.backends.PyrenderBackend` at ``resolution`` and ``bands``.
+    adapt_in
+        White balances of the prefiltered renders: ``sharp`` (von Kries in Sharp, then into
+        the space: the paper's) and/or ``space`` (von Kries in the space's own primaries).
 
     Returns
     -------
@@ -302,25 +364,27 @@ def run_validation(
     >>> from sharprgb.render.scene import load_scene
     >>> result = run_validation(load_scene("ward2002"), resolution=16, spaces=["sharp", "srgb"])
     >>> result.exactness["passed"], len(result.rows)
-    (True, 14)
+    (True, 16)
     """
     spaces = _check_spaces(spaces)
+    for adapt in adapt_in:
+        if adapt not in ADAPT_IN:
+            raise SharpRGBError(f'adapt-in must be one of {", ".join(ADAPT_IN)}, not "{adapt}"')
     progress = progress or _Silent()
+    backend = backend or PyrenderBackend(resolution, bands, observer)
     timings: dict[str, float] = {}
     start = time.perf_counter()
-    progress.start("geometry", 3)
-    view = compute_view(scene, resolution, progress=lambda _name: progress.advance())
+    frame = backend.prepare(scene, progress)
     timings["geometry_s"] = time.perf_counter() - start
-    height, width = view.height, view.width
+    height, width = frame.height, frame.width
     cases = comparison_cases(scene, observer)
 
     start = time.perf_counter()
-    tables = spectral_tables(scene, bands, observer)
-    lightings = [lighting for lighting in scene.lightings]
+    lightings = list(scene.lightings)
     names = [light.name for light in scene.lights]
     light_sets = [tuple(names.index(n) for n in lighting.lights) for lighting in lightings]
-    progress.start("spectral reference", view.pixels)
-    references = render_spectral(view, tables, light_sets, progress=progress.advance)
+    references = backend.references(light_sets, progress)
+    seconds = backend.second_references(light_sets)
     timings["spectral_s"] = time.perf_counter() - start
 
     white = display_white_XYZ(display_white, observer)
@@ -332,95 +396,201 @@ def run_validation(
         if not value > 0:
             raise SharpRGBError(f'lighting "{name}" leaves the image black: check the lights')
     reference_of = {lighting.name: ref for lighting, ref in zip(lightings, references, strict=True)}
+    second_of = None if seconds is None else {
+        lighting.name: ref for lighting, ref in zip(lightings, seconds, strict=True)
+    }
 
-    surface = view.primary.surface
-    gold = tables.specular_kind[surface] == SPECULAR_CONDUCTOR
-    pixel_lights = _pixel_lights(view)
+    surface = frame.surface
+    conductor = np.array([scene.materials[s.material].kind == "conductor"
+                          for s in scene.surfaces] + [False])
+    gold = conductor[surface]
+    pixel_lights = frame.pixel_lights
 
     rows: list[Row] = []
     exact_cases: list[dict] = []
     by_surface: list[dict] = []
+    noise_cases: list[dict] = []
     surface_names = [s.name for s in scene.surfaces]
     surface_pixels = [np.flatnonzero(surface == i) for i in range(len(surface_names))]
     timings["rgb_shading_s"] = 0.0
     timings["delta_e_s"] = 0.0
+    row_timings: list[dict] = []
     references_sent: set[str] = set()
-    progress.start("RGB renders", len(cases) * len(spaces))
+    total = sum(len(_adapt_variants(space, adapt_in)) if case.method != "naive" else 1
+                for case in cases for space in spaces)
+    progress.start("RGB renders", total)
     for case in cases:
-        adaptation = display_matrix("xyz", "prefiltered", case.white, display_white, "sharp",
-                                    observer)
-        reference_xyz = reference_of[case.lighting.name] @ adaptation.T
         Y_n = white_Y[case.lighting.name]
-        lab_reference = _lab(reference_xyz, Y_n, white)
-        reference_key = f"reference_{_slug(case.lighting.name)}_{_slug(case.white_name)}-white"
-        if image_sink is not None and reference_key not in references_sent:
-            references_sent.add(reference_key)
-            image_sink(kind="reference", key=reference_key, space="xyz",
-                       display_xyz=reference_xyz, white_Y=Y_n, de94=None, de2000=None,
-                       case=case, shape=(height, width))
-        other_light = np.zeros(view.pixels, dtype=bool)
-        if case.dominant is not None:
+        other_light = np.zeros(frame.pixels, dtype=bool)
+        if case.dominant is not None and pixel_lights is not None:
             for index in case.light_indices:
                 if scene.lights[index].illuminant.name != case.dominant.name:
                     other_light |= pixel_lights[:, index]
+        lab_references: dict[tuple[str, str], np.ndarray] = {}
         for space in spaces:
-            t0 = time.perf_counter()
-            rgb_table = rgb_tables(scene, space, case.method, case.dominant, display_white,
-                                   "sharp", observer)
-            rendered = render_rgb(view, rgb_table, case.light_indices)
-            timings["rgb_shading_s"] += time.perf_counter() - t0
-            t0 = time.perf_counter()
-            to_display = display_matrix(space, case.method, case.white, display_white, "sharp",
-                                        observer)
-            display_xyz = rendered @ to_display.T
-            de94, de2000 = delta_e_maps(lab_reference, _lab(display_xyz, Y_n, white))
-            timings["delta_e_s"] += time.perf_counter() - t0
-            p94 = np.percentile(de94, [50, 98])
-            p2000 = np.percentile(de2000, [50, 98])
-            rows.append(Row(
-                lighting=case.lighting.name,
-                method=case.method,
-                dominant=None if case.dominant is None else case.dominant.name,
-                space=space,
-                de94_p50=float(p94[0]),
-                de94_p98=float(p94[1]),
-                de2000_p50=float(p2000[0]),
-                de2000_p98=float(p2000[1]),
-                de94_max=float(de94.max()),
-            ))
-            by_surface.append({
-                "lighting": case.lighting.name,
-                "method": case.method,
-                "dominant": None if case.dominant is None else case.dominant.name,
-                "space": space,
-                "surfaces": {
-                    name: _stats(de94[pixels])
-                    for name, pixels in zip(surface_names, surface_pixels, strict=True)
-                    if pixels.size
-                },
-            })
-            if case.method == "prefiltered":
-                expected = ~gold & ~other_light
-                exact_cases.append({
+            variants = _adapt_variants(space, adapt_in) if case.method != "naive" \
+                else ["sharp"]
+            for adapt in variants:
+                # The reference goes through the same von Kries as the render (in Sharp, or in
+                # the space's primaries), so the comparison measures rendering, not balance.
+                cone = "sharp" if adapt == "sharp" else space
+                if (cone, adapt) not in lab_references:
+                    adaptation = matrix_adaptation(
+                        case.white / case.white[1], white, get_cat(adapt, space))
+                    reference_xyz = reference_of[case.lighting.name] @ adaptation.T
+                    lab_references[(cone, adapt)] = _lab(reference_xyz, Y_n, white)
+                    reference_key = (f"reference_{_slug(case.lighting.name)}_"
+                                     f"{_slug(case.white_name)}-white")
+                    if adapt != "sharp":
+                        reference_key += f"_{_slug(space)}-balance"
+                    if image_sink is not None and reference_key not in references_sent:
+                        references_sent.add(reference_key)
+                        image_sink(kind="reference", key=reference_key, space="xyz",
+                                   display_xyz=reference_xyz, white_Y=Y_n, de94=None,
+                                   de2000=None, case=case, shape=(height, width))
+                    if second_of is not None and adapt == "sharp" and not any(
+                            n["lighting"] == case.lighting.name
+                            and n["white"] == case.white_name for n in noise_cases):
+                        second_lab = _lab(second_of[case.lighting.name] @ adaptation.T, Y_n,
+                                          white)
+                        noise_cases.append({
+                            "lighting": case.lighting.name, "white": case.white_name,
+                            **_delta_e_stats(*delta_e_maps(lab_references[(cone, adapt)],
+                                                           second_lab)),
+                        })
+                lab_reference = lab_references[(cone, adapt)]
+                t0 = time.perf_counter()
+                if case.method == "groups":
+                    rendered = np.zeros((frame.pixels, 3))
+                    render_s = 0.0
+                    for illuminant, lamps in light_groups(scene, case.light_indices):
+                        rgb_table = rgb_tables(scene, space, "groups", illuminant, display_white,
+                                               adapt, observer, scene_white=case.white)
+                        rendered += backend.render(rgb_table, lamps)
+                        render_s += backend.render_seconds(rgb_table, lamps)
+                else:
+                    rgb_table = rgb_tables(scene, space, case.method, case.dominant,
+                                           display_white, adapt, observer)
+                    rendered = backend.render(rgb_table, case.light_indices)
+                    render_s = backend.render_seconds(rgb_table, case.light_indices)
+                timings["rgb_shading_s"] += time.perf_counter() - t0
+                t0 = time.perf_counter()
+                balance = "naive" if case.method == "naive" else "prefiltered"
+                to_display = display_matrix(space, balance, case.white, display_white, adapt,
+                                            observer)
+                display_xyz = rendered @ to_display.T
+                de94, de2000 = delta_e_maps(lab_reference, _lab(display_xyz, Y_n, white))
+                timings["delta_e_s"] += time.perf_counter() - t0
+                stats = _delta_e_stats(de94, de2000)
+                dominant = None if case.dominant is None else case.dominant.name
+                rows.append(Row(
+                    lighting=case.lighting.name,
+                    method=case.method,
+                    dominant=dominant,
+                    space=space,
+                    de94_max=float(de94.max()),
+                    adapt_in=adapt,
+                    **stats,
+                ))
+                row_timings.append({"lighting": case.lighting.name, "method": case.method,
+                                    "dominant": dominant, "space": space, "adapt_in": adapt,
+                                    "render_s": render_s})
+                by_surface.append({
                     "lighting": case.lighting.name,
-                    "dominant": case.dominant.name,
+                    "method": case.method,
+                    "dominant": dominant,
                     "space": space,
-                    "expected_exact": _stats(de94[expected]),
-                    "gold": _stats(de94[gold]),
-                    "other_light": _stats(de94[other_light & ~gold]),
+                    **({"adapt_in": adapt} if adapt != "sharp" else {}),
+                    "surfaces": {
+                        name: _stats(de94[pixels])
+                        for name, pixels in zip(surface_names, surface_pixels, strict=True)
+                        if pixels.size
+                    },
                 })
-            if image_sink is not None:
-                image_sink(kind="render", key=f"{case.key}_{space}", space=space,
-                           display_xyz=display_xyz, white_Y=Y_n, de94=de94, de2000=de2000,
-                           case=case, shape=(height, width))
-            progress.advance()
+                if case.method != "naive" and adapt == "sharp":
+                    # Light groups light every pixel only by lamps its pass was prefiltered for.
+                    expected = ~gold & ~other_light
+                    gold_table = None
+                    if case.method == "prefiltered" and hasattr(backend, "gold_with_table") \
+                            and gold.any():
+                        tabled = backend.gold_with_table(rgb_table, case.light_indices)
+                        de94_table, _ = delta_e_maps(lab_reference,
+                                                     _lab(tabled @ to_display.T, Y_n, white))
+                        gold_table = _stats(de94_table[gold & ~other_light])
+                    exact_cases.append({
+                        "lighting": case.lighting.name,
+                        "dominant": case.white_name if case.dominant is None
+                        else case.dominant.name,
+                        "method": case.method,
+                        "space": space,
+                        "expected_exact": _stats(de94[expected]),
+                        "gold": _stats(de94[gold]),
+                        "gold_lit_by_dominant": _stats(de94[gold & ~other_light]),
+                        **({"gold_fresnel_table": gold_table} if gold_table else {}),
+                        "other_light": _stats(de94[other_light & ~gold]),
+                    })
+                if image_sink is not None:
+                    suffix = "" if adapt == "sharp" else f"_{_slug(space)}-balance"
+                    image_sink(kind="render", key=f"{case.key}_{space}{suffix}", space=space,
+                               display_xyz=display_xyz, white_Y=Y_n, de94=de94, de2000=de2000,
+                               case=case, shape=(height, width))
+                progress.advance()
+    exactness = _exactness(exact_cases, bands, pixel_lights is not None)
+    geometry = {
+        **frame.geometry,
+        "gold_pixels": int(gold.sum()),
+        "surface_pixels": {
+            name: int(pixels.size)
+            for name, pixels in zip(surface_names, surface_pixels, strict=True)
+        },
+    }
+    lab_white = {
+        "display_white": display_white,
+        "xy": [float(v) for v in colour.XYZ_to_xy(white)],
+        "Y_percentile": LAB_WHITE_PERCENTILE,
+        "Y_n": white_Y,
+    }
+    noise_floor = None
+    if noise_cases:
+        noise_floor = {
+            "method": "the spectral reference rendered twice with independent random numbers; "
+                      "ΔE between the two, per lighting and white; differences between "
+                      "table cells below the worst of these are ties",
+            "cases": noise_cases,
+            **{key: max(n[key] for n in noise_cases)
+               for key in ("de94_p50", "de94_p98", "de2000_p50", "de2000_p98")},
+        }
+    timings["total_s"] = sum(timings.values())
+    timings["rows"] = row_timings
+    timings.update(getattr(backend, "timings", {}))
+    return ValidationResult(
+        scene=scene.name,
+        resolution=(width, height),
+        bands=frame.spectral.get("bands"),
+        spaces=spaces,
+        rows=rows,
+        exactness=exactness,
+        lab_white=lab_white,
+        geometry=geometry,
+        spectral=frame.spectral,
+        by_surface=by_surface,
+        timings=timings,
+        settings=frame.settings,
+        noise_floor=noise_floor,
+        conductor_fits=list(getattr(backend, "conductor_fits", {}).values()),
+    )
+
+
+def _exactness(exact_cases: list[dict], bands: int | None, classes_known: bool) -> dict:
     worst = max([c["expected_exact"]["de94_max"] or 0.0 for c in exact_cases], default=0.0)
     # The bound is a property of the reference integrating on the prefilter's own grid; with
-    # coarse box bands the same numbers measure the coarser quadrature instead.
+    # coarse box bands the same numbers measure the coarser quadrature instead.  With global
+    # illumination no pixel is exact by construction (every light reaches it by some path).
+    applies = bands is None and classes_known
     exactness = {
         "threshold_de94": EXACTNESS_THRESHOLD,
-        "applies": bands is None,
-        "passed": bool(worst < EXACTNESS_THRESHOLD) if bands is None else None,
+        "applies": applies,
+        "passed": bool(worst < EXACTNESS_THRESHOLD) if applies else None,
         "worst_de94": worst,
         "classes": {
             "expected_exact": "not gold, and every light reaching the pixel (directly or in a "
@@ -430,47 +600,12 @@ def run_validation(
         },
         "cases": exact_cases,
     }
-    stats = view.stats
-    geometry = {
-        "pixels": view.pixels,
-        "pixels_rasterized": stats["pixels_rasterized"],
-        "pixels_cast": stats["pixels_cast"],
-        "pixels_missed": stats["pixels_missed"],
-        "raster_disagreements": stats["raster_disagreements"],
-        "mirror_pixels": stats["mirror_pixels"],
-        "gold_pixels": int(gold.sum()),
-        "surface_pixels": {
-            name: int(pixels.size)
-            for name, pixels in zip(surface_names, surface_pixels, strict=True)
-        },
-    }
-    spectral = {
-        "bands": tables.bands,
-        "first_nm": float(tables.wavelengths[0]),
-        "last_nm": float(tables.wavelengths[-1]),
-        "sampling": "every sample of the integration grid" if bands is None
-        else f"{bands} box bands over 380-720 nm",
-    }
-    lab_white = {
-        "display_white": display_white,
-        "xy": [float(v) for v in colour.XYZ_to_xy(white)],
-        "Y_percentile": LAB_WHITE_PERCENTILE,
-        "Y_n": white_Y,
-    }
-    timings["total_s"] = sum(timings.values())
-    return ValidationResult(
-        scene=scene.name,
-        resolution=(width, height),
-        bands=tables.bands,
-        spaces=spaces,
-        rows=rows,
-        exactness=exactness,
-        lab_white=lab_white,
-        geometry=geometry,
-        spectral=spectral,
-        by_surface=by_surface,
-        timings=timings,
-    )
+    if not classes_known:
+        exactness["classes"]["expected_exact"] = (
+            "every non-gold pixel: with interreflections no pixel is exact by construction, "
+            "so these numbers are errors, not a check"
+        )
+    return exactness
 
 
 class _Silent:

@@ -1,0 +1,1 @@
+"""Mitsuba 3 path tracing as a ``sharprgb validate`` backend (``--backend mitsuba``)."""
