@@ -135,6 +135,26 @@ class _RichProgress:
             self.progress.update(self.task, completed=self.progress.tasks[self.task].total)
 
 
+def _warn_about_lamps(scene, spaces: list[str]) -> None:
+    """One warning line per lamp that leaves a rendering space's channel near zero."""
+    import warnings
+
+    from sharprgb.basis.lamps import lamp_warning
+    from sharprgb.errors import SharpRGBWarning
+    from sharprgb.spaces import get_space
+
+    seen = set()
+    for light in scene.lights:
+        for name in spaces:
+            space = get_space(name)
+            if (light.illuminant.name, space.key) in seen:
+                continue
+            seen.add((light.illuminant.name, space.key))
+            found = lamp_warning(light.illuminant, space)
+            if found is not None:
+                warnings.warn(found.line(), SharpRGBWarning, stacklevel=2)
+
+
 def _pass_size(spp: int) -> int:
     """Samples per render call: a square (multijitter's strata), at most 256, dividing spp."""
     for size in (256, 64, 16, 4, 1):
@@ -181,6 +201,7 @@ def run(args: argparse.Namespace) -> int:
         raise SharpRGBError(
             f"--resolution {resolution} gives {width}x{height} = {width * height:,} pixels; the "
             f"{args.backend} backend is limited to {MAX_PIXELS[args.backend]:,} on this machine")
+    _warn_about_lamps(scene, spaces)
     backend = _backend(args, resolution)
     adapt_in = args.adapt_in or (("sharp", "space") if args.backend == "mitsuba" else ("sharp",))
     display = DisplayPipeline(find_ocio_config(args.ocio))

@@ -81,12 +81,18 @@ def _bars(result, direct, path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+
+    with plt.rc_context({"font.size": 8}):
+        _draw_bars(plt, result, direct, path)
+
+
+def _draw_bars(plt, result, direct, path: Path) -> None:
     import numpy as np
 
     from sharprgb.render.report_table import label
     from sharprgb.render.validate import PAPER_TABLE1
 
-    plt.rcParams.update({"font.size": 8})
     groups = list(dict.fromkeys((r.lighting, r.method, r.dominant) for r in result.rows))
     spaces = list(result.spaces)
     figure, axes = plt.subplots(2, 1, figsize=(9, 5.8), constrained_layout=True)
@@ -94,7 +100,7 @@ def _bars(result, direct, path: Path) -> None:
     colors = plt.get_cmap("tab10")
     for axis, percentile in zip(axes, ("p50", "p98"), strict=True):
         for j, space in enumerate(spaces):
-            values = [getattr(result.row(*g, space), f"de94_{percentile}") for g in groups]
+            values = [getattr(result.row(*g, space, None), f"de94_{percentile}") for g in groups]
             positions = np.arange(len(groups)) + (j - (len(spaces) - 1) / 2) * width
             axis.bar(positions, values, width, label=label(space), color=colors(j))
             ours = [getattr(direct.row(*g, space), f"de94_{percentile}") for g in groups]
@@ -114,7 +120,7 @@ def _bars(result, direct, path: Path) -> None:
         axis.set_ylabel(f"ΔE*94, {percentile[1:]}th percentile")
         axis.grid(axis="y", alpha=0.3)
     axes[0].legend(ncol=4, fontsize=7, loc="upper right")
-    figure.suptitle("With interreflections (Mitsuba 3, full GI): error of each RGB render "
+    figure.suptitle("With interreflections (Mitsuba 3, full GI): error of each RGB render\n"
                     "against the spectral path-traced reference (cf. the paper's Figure 7)")
     with atomic_write(path, "wb") as handle:
         figure.savefig(handle, format="png", dpi=110, metadata={"Software": None})

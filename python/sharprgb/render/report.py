@@ -225,7 +225,11 @@ class ReportWriter:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        plt.rcParams.update({"font.size": 8, "svg.hashsalt": "sharprgb"})
+        # A context, not a global update: later figures in the same process keep their style.
+        with plt.rc_context({"font.size": 8, "svg.hashsalt": "sharprgb"}):
+            return self._draw_figures(plt, result)
+
+    def _draw_figures(self, plt, result: ValidationResult) -> dict[str, Path]:
         paths = {}
         lightings = list(dict.fromkeys(r["lighting"] for r in self.renders))
         for metric, maps in (("de94", self._de94), ("de2000", self._de2000)):
@@ -260,7 +264,7 @@ class ReportWriter:
                     continue
                 image = axis.imshow(maps[match[0]["key"]], cmap="inferno", vmin=0,
                                     vmax=DE_SCALE_MAX, interpolation="antialiased")
-                row = result.row(lighting, method, dominant, space)
+                row = result.row(lighting, method, dominant, space, None)
                 p50, p98 = (row.de94_p50, row.de94_p98) if metric == "de94" else (
                     row.de2000_p50, row.de2000_p98)
                 axis.set_title(f"{_label(space)}: {p50:.2f} / {p98:.2f}", fontsize=7)
@@ -282,7 +286,8 @@ class ReportWriter:
         colors = plt.get_cmap("tab10")
         for axis, percentile in zip(axes, ("p50", "p98"), strict=True):
             for j, space in enumerate(spaces):
-                values = [getattr(result.row(*g, space), f"de94_{percentile}") for g in groups]
+                values = [getattr(result.row(*g, space, None), f"de94_{percentile}")
+                          for g in groups]
                 positions = np.arange(len(groups)) + (j - (len(spaces) - 1) / 2) * width
                 axis.bar(positions, values, width, label=_label(space), color=colors(j))
                 paper = [PAPER_TABLE1.get(g, {}).get(space) for g in groups]
@@ -442,7 +447,7 @@ class ReportWriter:
                     cells.append("<td></td>")
                     continue
                 key = e(match[0]["key"])
-                row = result.row(lighting, method, dominant, space)
+                row = result.row(lighting, method, dominant, space, None)
                 cells.append(
                     f"<td><a href='images/{key}.png'><img src='images/{key}.png' alt='{key}'>"
                     f"</a><br>{_label(space)}: {row.de94_p50:.2f} / {row.de94_p98:.2f} "

@@ -195,13 +195,16 @@ class ValidationResult:
         }
 
     def row(self, lighting: str, method: str, dominant: str | None, space: str,
-            adapt_in: str = "sharp") -> Row:
-        """The row for one comparison."""
-        for row in self.rows:
-            if (row.lighting, row.method, row.dominant, row.space, row.adapt_in) == (
-                lighting, method, dominant, space, adapt_in
-            ):
-                return row
+            adapt_in: str | None = "sharp") -> Row:
+        """The row for one comparison; ``adapt_in=None``: the Sharp-balanced one if there is
+        one, else the own-space one."""
+        wanted = ("sharp", ADAPT_IN_SPACE) if adapt_in is None else (adapt_in,)
+        for adapt in wanted:
+            for row in self.rows:
+                if (row.lighting, row.method, row.dominant, row.space, row.adapt_in) == (
+                    lighting, method, dominant, space, adapt
+                ):
+                    return row
         raise KeyError((lighting, method, dominant, space, adapt_in))
 
 
@@ -305,8 +308,9 @@ def _adapt_variants(space: str, adapt_in: Sequence[str]) -> list[str]:
     variants = []
     for adapt in adapt_in:
         if adapt == ADAPT_IN_SPACE and space in ("sharp", "xyz"):
-            continue  # Sharp's own primaries are Sharp; XYZ is balanced after rendering
-        variants.append(adapt)
+            adapt = "sharp"  # Sharp's own primaries are Sharp; XYZ is balanced after rendering
+        if adapt not in variants:
+            variants.append(adapt)
     return variants
 
 
