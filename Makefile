@@ -14,9 +14,9 @@ export PYOPENGL_PLATFORM := egl
 
 demo: setup
 	$(BIN)/sharprgb validate --out $(OUT)/validation
-	$(BIN)/sharprgb validate --backend mitsuba --resolution 64 --quality preview \
+	$(BIN)/sharprgb validate --backend mitsuba --resolution 64 --spp 128 \
 	    --out $(OUT)/validation-gi
-	@echo "path-traced table at preview quality: $(OUT)/validation-gi/table.md; final quality:"
+	@echo "path-traced table at demo quality (64², 256/128 spp): $(OUT)/validation-gi/table.md; final quality:"
 	@echo "  $(BIN)/sharprgb validate --backend mitsuba --resolution 128 --quality final --out $(OUT)/validation-gi-final"
 	$(BIN)/sharprgb palette --materials colorchecker --materials gold --materials silver \
 	    --materials copper --illuminant A --illuminant FL2 --illuminant D65 \
