@@ -76,3 +76,22 @@ def test_palette_adapt_in_space(tmp_path):
                               not row[0].startswith("#")]
     assert outputs["sharp"][0] == outputs["space"][0]
     assert outputs["sharp"][1:] != outputs["space"][1:]
+
+
+def test_texture_matrix_takes_the_own_space_balance():
+    from sharprgb.illuminants import get_illuminant
+    from sharprgb.palette.compute import compute_palette
+    from sharprgb.palette.materials import gather_materials
+    from sharprgb.spaces import get_space
+    from sharprgb.texture.cube import TextureSource
+    from sharprgb.texture.matrix import texel_matrix
+
+    cc = load_materials("colorchecker")
+    source = TextureSource("t.exr", "openexr", "reflective", 1, 1, cc.wavelengths)
+    own = texel_matrix(source, get_illuminant("A"), get_space("acescg"), cat="space")
+    texels = own.apply(cc.values)
+    palette = compute_palette(gather_materials(["colorchecker"]), "A", "acescg", cat="space")
+    # A texel is the palette color of the same spectrum (float32 texels: 1e-6).
+    np.testing.assert_allclose(texels, palette.rgb, atol=1e-6)
+    sharp = texel_matrix(source, get_illuminant("A"), get_space("acescg")).apply(cc.values)
+    assert np.abs(texels - sharp).max() > 5e-3

@@ -94,7 +94,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="WHITE",
         help="white the scene is balanced to (default D65)",
     )
-    light.add_argument("--cat", default="sharp", help="sharp (default), bradford, cat02, cat16")
+    light.add_argument("--cat", default="sharp",
+                       help="sharp (default), bradford, cat02, cat16, or space (von Kries in "
+                            "each rendering space's own primaries)")
+    light.add_argument("--adapt-in", choices=("sharp", "space"), default=None,
+                       help="white balance in Sharp primaries (the paper's; = --cat sharp) or "
+                            "in the rendering space's own primaries (= --cat space)")
     light.add_argument("--observer", default="1931", help="1931 (2°, default) or 1964 (10°)")
     out = parser.add_argument_group("output")
     where = out.add_mutually_exclusive_group()
@@ -160,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
         resolve_rgb_space(args.rgb_space)
     options = Options(
         display_white=args.display_white,
-        cat=args.cat,
+        cat=args.adapt_in or args.cat,
         observer=args.observer,
         pixel_type=args.pixel_type,
         tiled=args.tiled,
@@ -168,7 +173,8 @@ def run(args: argparse.Namespace) -> int:
         rgb_space=args.rgb_space,
         force=args.force,
     )
-    get_cat(args.cat)  # every name is checked before the first file is read
+    for space in spaces:  # every name is checked before the first file is read
+        get_cat(options.cat, space)
     observer_name(args.observer)
     display_white_XYZ(args.display_white)
     if args.dask and not args.out_dir:

@@ -87,7 +87,7 @@ def emission_matrix(
     if space.key == "xyz":
         return weights
     to_space = space.matrix_from_XYZ_D65 @ adaptation_matrix(
-        illuminant, display_white, cat, observer
+        illuminant, display_white, cat, observer, space
     )
     dominant = to_space @ white_XYZ(illuminant, observer)
     return (weights @ to_space.T) / dominant
