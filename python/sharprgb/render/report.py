@@ -262,8 +262,8 @@ class ReportWriter:
                 if not match:
                     axis.set_visible(False)
                     continue
-                image = axis.imshow(maps[match[0]["key"]], cmap="inferno", vmin=0,
-                                    vmax=DE_SCALE_MAX, interpolation="antialiased")
+                image = axis.imshow(_thumbnail(maps[match[0]["key"]]), cmap="inferno",
+                                    vmin=0, vmax=DE_SCALE_MAX, interpolation="nearest")
                 row = result.row(lighting, method, dominant, space, None)
                 p50, p98 = (row.de94_p50, row.de94_p98) if metric == "de94" else (
                     row.de2000_p50, row.de2000_p98)
@@ -456,6 +456,25 @@ class ReportWriter:
             cells.append("</tr>")
         cells.append("</table>")
         return "\n".join(cells)
+
+
+#: Largest side of a ΔE map panel in the figures (a panel is ~1.6 in at 110 dpi).
+THUMBNAIL = 192
+
+
+def _thumbnail(image: np.ndarray) -> np.ndarray:
+    """The map at no more than :data:`THUMBNAIL` pixels a side, each the max of its block.
+
+    The figure shows a panel at under 200 pixels; the maximum keeps a single bad pixel
+    visible, which a mean or a subsample would hide.  (The EXR maps keep every pixel.)
+    """
+    step = -(-max(image.shape[:2]) // THUMBNAIL)
+    if step <= 1:
+        return image
+    height, width = (-(-n // step) * step for n in image.shape[:2])
+    padded = np.pad(image, ((0, height - image.shape[0]), (0, width - image.shape[1])),
+                    mode="edge")
+    return padded.reshape(height // step, step, width // step, step).max(axis=(1, 3))
 
 
 def _save(plt, figure, path: Path) -> None:

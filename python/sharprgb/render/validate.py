@@ -518,9 +518,10 @@ def run_validation(
                     if case.method == "prefiltered" and hasattr(backend, "gold_with_table") \
                             and gold.any():
                         tabled = backend.gold_with_table(rgb_table, case.light_indices)
-                        de94_table, _ = delta_e_maps(lab_reference,
-                                                     _lab(tabled @ to_display.T, Y_n, white))
-                        gold_table = _stats(de94_table[gold & ~other_light])
+                        chosen = gold & ~other_light  # ΔE on these pixels only: it is the cost
+                        de94_table, _ = delta_e_maps(
+                            lab_reference[chosen], _lab(tabled[chosen] @ to_display.T, Y_n, white))
+                        gold_table = _stats(de94_table)
                     exact_cases.append({
                         "lighting": case.lighting.name,
                         "dominant": case.white_name if case.dominant is None
