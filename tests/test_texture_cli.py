@@ -198,3 +198,17 @@ def test_unknown_names_fail_before_any_file(library, tmp_path, capsys):
     )
     assert len(_error_lines(capsys)) == 3
     assert not out.exists()
+
+
+@pytest.mark.parametrize("tiled", [False, True])
+def test_two_runs_give_byte_identical_files(library, tmp_path, tiled):
+    outputs = []
+    for run in ("first", "second"):
+        out = tmp_path / run
+        argv = [str(library / "cc.exr"), "-i", "FL2", "-s", "srgb", "--out-dir", str(out), "-q"]
+        assert main(["texture", *argv, *(["--tiled"] if tiled else [])]) == 0
+        outputs.append({p.name: p.read_bytes() for p in sorted(out.iterdir())
+                        if p.suffix in (".exr", ".json")})
+    assert outputs[0].keys() == outputs[1].keys() and outputs[0]
+    for name, data in outputs[0].items():
+        assert data == outputs[1][name], f"{name} differs between two identical runs"

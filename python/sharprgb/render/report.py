@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from sharprgb.errors import SharpRGBError
-from sharprgb.io_utils import atomic_path, atomic_write, ensure_writable_dir
+from sharprgb.io_utils import atomic_path, atomic_write, ensure_writable_dir, without_write_time
 from sharprgb.render.report_table import label as _label
 from sharprgb.render.report_table import table_html as _markdown_table_html
 from sharprgb.render.report_table import table_markdown
@@ -139,6 +139,7 @@ def write_png(path: Path, display_pixels: np.ndarray) -> None:
 def _write(path: Path, spec, pixels: np.ndarray) -> None:
     import OpenImageIO as oiio
 
+    without_write_time(spec)  # two runs give byte-identical images
     with atomic_path(path) as temp:
         output = oiio.ImageOutput.create(str(temp))
         if output is None or not output.open(str(temp), spec):

@@ -158,7 +158,7 @@ def convert_texture(
     seconds = time.perf_counter() - started
     for target, matrix in pending:
         settings = target_settings(source, sha256, matrix, *settings_of, *encoding)
-        write_sidecar(target.path, source, matrix, settings, seconds)
+        write_sidecar(target.path, source, matrix, settings)
         rows.append(_row(source, target, "written", seconds))
     order = {str(t.path): i for i, t in enumerate(targets)}
     return sorted(rows, key=lambda row: order[row["output"]])

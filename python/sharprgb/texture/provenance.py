@@ -93,7 +93,7 @@ def sidecar_matches(output: str | Path, settings: dict) -> bool:
 
 
 def write_sidecar(
-    output: str | Path, source: TextureSource, matrix: TexelMatrix, settings: dict, seconds: float
+    output: str | Path, source: TextureSource, matrix: TexelMatrix, settings: dict
 ) -> Path:
     """Write ``output``'s sidecar atomically; return its path."""
     illuminant, space = matrix.illuminant, matrix.space
@@ -122,7 +122,8 @@ def write_sidecar(
         "grid": matrix.grid,
         "matrix": matrix.matrix.tolist(),
         "matrix_use": "rgb = texels @ matrix (channels x 3; RGB textures: linear, decoded)",
-        "seconds": round(seconds, 3),
+        # No timing here: a sidecar is provenance, and two identical runs give identical
+        # bytes; times go in texture-summary.csv.
     }
     path = sidecar_path(output)
     with atomic_write(path) as handle:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from sharprgb.errors import SharpRGBError
-from sharprgb.io_utils import atomic_path
+from sharprgb.io_utils import atomic_path, without_write_time
 from sharprgb.spaces import ColorSpace, exr_chromaticities
 
 __all__ = ["PIXEL_TYPES", "rgb_exr_spec", "open_rgb_exr"]
@@ -40,6 +40,7 @@ def rgb_exr_spec(
     spec.attribute("compression", "zip")
     for key, value in (attributes or {}).items():
         spec.attribute(key, str(value))
+    without_write_time(spec)  # two runs give byte-identical files
     return spec
 
 
