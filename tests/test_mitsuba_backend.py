@@ -20,6 +20,7 @@ from sharprgb.errors import SharpRGBError
 from sharprgb.illuminants import get_illuminant
 from sharprgb.metals import fresnel_conductor
 from sharprgb.render.backends import PyrenderBackend
+from sharprgb.render.geometry import _neighbourhood_uniform
 from sharprgb.render.mitsuba.backend import MitsubaBackend, MitsubaSettings
 from sharprgb.render.mitsuba.conductor_fit import fit_conductor
 from sharprgb.render.mitsuba.llvm import BackendUnavailableError, find_libllvm
@@ -47,15 +48,9 @@ class _Quiet:
         pass
 
 
-def _interior(surface: np.ndarray, width: int, height: int) -> np.ndarray:
+def _interior(values: np.ndarray, width: int, height: int) -> np.ndarray:
     """Pixels whose 3×3 neighbourhood has one value (a footprint that holds no edge)."""
-    grid = surface.reshape(height, width)
-    padded = np.pad(grid, 1, mode="edge")
-    same = np.ones_like(grid, dtype=bool)
-    for dy in range(3):
-        for dx in range(3):
-            same &= padded[dy:dy + height, dx:dx + width] == grid
-    return same.ravel()
+    return _neighbourhood_uniform(values.reshape(height, width)).ravel()
 
 
 @pytest.fixture(scope="module")

@@ -191,7 +191,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _illuminant_names(args: argparse.Namespace) -> list[str]:
+def illuminant_names(args: argparse.Namespace) -> list[str]:
+    """The names of ``--illuminant`` (repeated) and ``--illuminants`` (comma lists), in order.
+
+    ``sharprgb texture`` takes the same two options and reads them with this.
+    """
     names = list(args.illuminant)
     for value in args.illuminants:
         names.extend(part.strip() for part in value.split(",") if part.strip())
@@ -217,7 +221,7 @@ def run(args: argparse.Namespace) -> int:
     from sharprgb.palette.materials import gather_materials
     from sharprgb.palette.materialx import materialx_space
 
-    names = _illuminant_names(args)
+    names = illuminant_names(args)
     if not names:
         raise SharpRGBError(
             "say which light dominates the scene: --illuminant A "

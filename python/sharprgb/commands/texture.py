@@ -125,16 +125,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _illuminant_names(args: argparse.Namespace) -> list[str]:
-    names = list(args.illuminant)
-    for value in args.illuminants:
-        names.extend(part.strip() for part in value.split(",") if part.strip())
-    return names
-
-
 def run(args: argparse.Namespace) -> int:
     """Resolve names once, plan the outputs, convert, and report."""
     from sharprgb.colorimetry import display_white_XYZ, observer_name
+    from sharprgb.commands.palette import illuminant_names
     from sharprgb.io_utils import ensure_writable_dir
     from sharprgb.palette.batch import resolve_illuminants, resolve_spaces
     from sharprgb.prefilter import get_cat
@@ -156,7 +150,7 @@ def run(args: argparse.Namespace) -> int:
         args.dask = "local"
     if not inputs:
         raise SharpRGBError("give the texture files, folders or globs to convert")
-    names = _illuminant_names(args)
+    names = illuminant_names(args)
     if not names:
         raise SharpRGBError("say which light dominates the scene: --illuminant A (repeatable)")
     illuminants = resolve_illuminants(names)

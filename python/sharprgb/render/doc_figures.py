@@ -10,7 +10,7 @@ from pathlib import Path
 from sharprgb.io_utils import atomic_write
 
 __all__ = ["DOC_PICTURES", "SCENE_TABLES", "write_validation_doc_figures", "scene_markers",
-           "TABLE_BEGIN", "TABLE_END"]
+           "replace_block", "table_rows", "TABLE_BEGIN", "TABLE_END"]
 
 #: Report file → name under docs/images/validation/.
 DOC_PICTURES: dict[str, str] = {
@@ -35,7 +35,8 @@ def scene_markers(scene: str) -> tuple[str, str]:
             f"<!-- end of table: scene {scene} -->")
 
 
-def _replace_block(text: str, begin: str, end: str, table: str) -> str:
+def replace_block(text: str, begin: str, end: str, table: str) -> str:
+    """``text`` with the table between the ``begin`` and ``end`` comments replaced."""
     block = f"{begin}\n{table_rows(table)}\n{end}"
     pattern = re.escape(begin) + r".*?" + re.escape(end)
     return re.sub(pattern, lambda _: block, text, flags=re.S)
@@ -90,9 +91,9 @@ def write_validation_doc_figures(
     page = docs / "validation.md"
     if page.is_file():
         text = page.read_text(encoding="utf-8")
-        text = _replace_block(text, TABLE_BEGIN, TABLE_END, table)
+        text = replace_block(text, TABLE_BEGIN, TABLE_END, table)
         for name, scene_table in scene_tables.items():
-            text = _replace_block(text, *scene_markers(name), scene_table)
+            text = replace_block(text, *scene_markers(name), scene_table)
         with atomic_write(page) as handle:
             handle.write(text)
         written.append(page)

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import re
 import shutil
 import tempfile
 from importlib import metadata, resources
@@ -129,7 +128,7 @@ def _draw_bars(plt, result, direct, path: Path) -> None:
 
 def write_gi_doc(docs: str | Path = "docs", settings: dict = GI_SETTINGS) -> list[Path]:
     """Render the GI table and its controls, and write them into ``docs`` (see module doc)."""
-    from sharprgb.render.doc_figures import table_rows
+    from sharprgb.render.doc_figures import replace_block
     from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
     from sharprgb.render.report_table import table_markdown
 
@@ -163,10 +162,8 @@ def write_gi_doc(docs: str | Path = "docs", settings: dict = GI_SETTINGS) -> lis
     page = docs / "validation.md"
     if page.is_file():
         text = page.read_text(encoding="utf-8")
-        block = f"{GI_TABLE_BEGIN}\n{table_rows(table)}\n{GI_TABLE_END}"
-        pattern = re.escape(GI_TABLE_BEGIN) + r".*?" + re.escape(GI_TABLE_END)
-        if re.search(pattern, text, flags=re.S):
-            text = re.sub(pattern, lambda _: block, text, flags=re.S)
+        if GI_TABLE_BEGIN in text:
+            text = replace_block(text, GI_TABLE_BEGIN, GI_TABLE_END, table)
             with atomic_write(page) as handle:
                 handle.write(text)
             written.append(page)
