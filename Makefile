@@ -10,7 +10,7 @@ DEBIAN_PACKAGES := python3-venv libegl1 libgl1 libgl1-mesa-dri libllvm19
 OUT := out
 export PYOPENGL_PLATFORM := egl
 
-.PHONY: demo test artifacts bench lint setup debian-packages clean
+.PHONY: demo test artifacts bench lint setup debian-packages bpy-venvs clean
 
 demo: setup
 	$(BIN)/sharprgb validate --out $(OUT)/validation
@@ -23,9 +23,14 @@ demo: setup
 	    --space sharp --space srgb --space acescg --format all --out-dir $(OUT)/palettes
 	@echo "results under $(OUT)/: open $(OUT)/validation/index.html and $(OUT)/validation-gi/index.html"
 
-test: setup
+test: setup bpy-venvs
 	$(BIN)/ruff check python tests benchmarks
 	$(BIN)/python -m pytest
+
+# Headless Blender for the host tests: the PyPI bpy wheels (4.2 LTS and 5.0), one venv each
+# under .venv-bpy/ (about 1.5 GB), each checked first and installed only when missing.
+bpy-venvs: setup
+	$(BIN)/python tests/bpy_venvs.py
 
 # Regenerate every committed artifact (OCIO configs, LUTs, docs pictures); a test fails when
 # the committed ones are stale.

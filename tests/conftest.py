@@ -9,6 +9,10 @@ from pathlib import Path
 import pytest
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "egl")
+
+#: Scripts that run inside Blender (they import bpy, which only the bpy venvs have): never
+#: imported here, not even for doctests.
+collect_ignore_glob = ["blender/*.py"]
 warnings.filterwarnings("ignore", module="colour")
 
 

@@ -271,7 +271,7 @@ def _expected_chromaticities() -> dict[str, tuple[float, ...]]:
             table[definition.ocio_name] = special.get(definition.space) or of(definition.space)
     for display in d.DISPLAYS:
         table[display.name] = of(display.space)
-        for view in display.views:
+        for view in d.display_views(display):
             table[f"{display.name} ({view})"] = of(display.space)  # baked output spaces
             table[f"{display.name} / {view}"] = of(display.space)
     sharp_inverse = np.linalg.inv(SHARP)

@@ -114,7 +114,7 @@ def test_committed_luts_are_current(config: ocio.Config, manifest: dict) -> None
 def test_every_display_view_is_baked(manifest: dict) -> None:
     names = {f["name"] for f in manifest["files"]}
     for display in d.DISPLAYS:
-        for view in display.views:
+        for view in d.display_views(display):
             outputs = [f for f in manifest["files"] if f["output"] == f"{display.name} / {view}"]
             kinds = sorted(f["kind"] for f in outputs)
             expected = ["3D LUT", "3D LUT + shaper", "exact"]

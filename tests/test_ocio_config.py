@@ -24,7 +24,9 @@ from sharprgb.illuminants import get_illuminant
 from sharprgb.io_utils import FIXED_ZIP_TIME
 from sharprgb.ocio import definitions as d
 from sharprgb.ocio.adaptation import adaptation_for
-from sharprgb.ocio.config import build_config, serialize, write_configs
+from sharprgb.ocio.config import build_config, serialize
+from sharprgb.ocio.config_files import write_configs
+from sharprgb.ocio.hosts import BLENDER
 from sharprgb.prefilter import adaptation_matrix
 from sharprgb.spaces import COLOR_SPACES
 
@@ -95,11 +97,15 @@ def matrix_of(transform: ocio.Transform) -> np.ndarray:
 
 def test_committed_config_is_current(tmp_path: Path) -> None:
     fresh = write_configs(tmp_path / "config.ocio")
-    for key in ("config", "twin"):
-        committed = COMMITTED / fresh[key].name
-        assert same_up_to_rounding(fresh[key].read_text(), committed.read_text(), 1e-12), (
-            f"{committed} is stale: run `sharprgb ocio build`"
-        )
+    assert sorted(fresh) == ["archive", "config", "v2.0", "v2.4", "v2.5"]
+    blender = write_configs(tmp_path / "blender" / "config.ocio", host=BLENDER)
+    assert sorted(blender) == ["archive", "config", "v2.4"]
+    for paths, folder in ((fresh, COMMITTED), (blender, COMMITTED / "blender")):
+        for key in (k for k in paths if k != "archive"):
+            committed = folder / paths[key].name
+            assert same_up_to_rounding(paths[key].read_text(), committed.read_text(), 1e-12), (
+                f"{committed} is stale: run `sharprgb artifacts --only ocio`"
+            )
     with zipfile.ZipFile(COMMITTED / "config.ocioz") as archive:
         assert archive.namelist() == ["config.ocio"]  # no LUT files: analytic transforms only
         assert archive.read("config.ocio") == (COMMITTED / "config.ocio").read_bytes()
@@ -132,9 +138,9 @@ def test_archive_extracts_readable_and_is_reproducible(tmp_path: Path) -> None:
 
 
 def test_a_config_with_lut_files_is_refused_before_writing(tmp_path: Path, monkeypatch) -> None:
-    import sharprgb.ocio.config as generator
+    import sharprgb.ocio.config_files as files
 
-    monkeypatch.setattr(generator, "serialize", lambda config: "- !<FileTransform> {}")
+    monkeypatch.setattr(files.generator, "serialize", lambda config: "- !<FileTransform> {}")
     with pytest.raises(SharpRGBError, match="LUT files"):
         write_configs(tmp_path / "config.ocio")
     assert not any(tmp_path.iterdir())
@@ -146,7 +152,9 @@ def test_profiles_and_twin(config: ocio.Config) -> None:
     assert (twin.getMajorVersion(), twin.getMinorVersion()) == (2, 0)
     only_main = set(config.getLookNames()) - set(twin.getLookNames())
     assert only_main == {"ACES 1.3 Reference Gamut Compression"}  # the one 2.1-only builtin
-    assert list(config.getColorSpaceNames()) == list(twin.getColorSpaceNames())
+    # OCIO 2.0 may lack the HLG display builtin (added for the 2.1 configs): the twin drops it
+    assert [n for n in config.getColorSpaceNames() if n != "Rec.2100-HLG - Display"] == list(
+        twin.getColorSpaceNames())
     text = (COMMITTED / "config.ocio").read_text()
     assert "FileTransform" not in text and "search_path: \"\"" in text
 
@@ -186,9 +194,10 @@ def test_roles(config: ocio.Config) -> None:
 def test_displays_and_views(config: ocio.Config) -> None:
     displays = list(config.getDisplays())
     assert displays == ["sRGB - Display", "Display P3 - Display", "Gamma 2.2 Rec.709 - Display",
-                        "Rec.1886 Rec.709 - Display"]
+                        "Rec.1886 Rec.709 - Display", "Rec.2100-PQ - Display",
+                        "Rec.2100-HLG - Display", "ST2084-P3-D65 - Display"]
     assert config.getDefaultDisplay() == "sRGB - Display"
-    for display in displays:
+    for display in displays[:4]:
         aces = "ACES 1.1 - SDR Video (P3 lim)" if "P3" in display else "ACES 1.0 - SDR Video"
         assert list(config.getViews(display)) == ["Un-tone-mapped", aces, "Raw"]
         assert config.getDefaultView(display) == "Un-tone-mapped"
@@ -301,9 +310,12 @@ def test_every_space_round_trips(config: ocio.Config) -> None:
             continue
         display = space.getReferenceSpaceType() == ocio.REFERENCE_SPACE_DISPLAY
         reference = display_reference if display else scene_reference
-        encoded = space.getEncoding() in ("sdr-video", "log")
+        encoded = space.getEncoding() in ("sdr-video", "hdr-video", "log")
         values = grid(0.02, 0.98, 7) if encoded else grid(-0.25, 2.0, 7)
         tolerance = 2.5e-4 if encoded else 1e-5
+        stated = next((x.round_trip for x in d.HDR_DISPLAYS if x.name == name), None)
+        if stated is not None:  # OCIO's float32 PQ / HLG, as the description states
+            tolerance = stated.lossless
         if space.getFamily() == "Output":
             # ACES 1.x's red modifier and glow invert only approximately, and its tone scale
             # never reaches fully saturated display colors: moderate colors within 1e-2,
@@ -433,7 +445,8 @@ def test_measured_light_adds_look_named_transform_and_space(tmp_path: Path, caps
                                atol=1e-6)
     assert config.getNamedTransform("Studio LED to D65 - Sharp von Kries") is not None
     assert sorted(p.name for p in output.parent.iterdir()) == [
-        "config-v2.0.ocio", "config.ocio", "config.ocioz"]
+        "config-v2.0.ocio", "config-v2.4.ocio", "config-v2.5.ocio", "config.ocio",
+        "config.ocioz"]
 
 
 @pytest.mark.parametrize("arguments, message", [

@@ -37,9 +37,11 @@ UN_TONE_MAPPED = d.VIEW_TRANSFORMS[0].name
 #: Stated round trips by measured name: scene spaces, displays and their Un-tone-mapped view.
 STATED: dict[str, d.RoundTrip] = {
     **{s.ocio_name: s.round_trip for s in d.SCENE_SPACES if s.round_trip},
-    **{display.name: display.round_trip for display in d.DISPLAYS if display.round_trip},
-    **{f"{display.name} / {UN_TONE_MAPPED}": display.round_trip
-       for display in d.DISPLAYS if display.round_trip},
+    **{display.name: display.round_trip for display in (*d.DISPLAYS, *d.HDR_DISPLAYS)
+       if display.round_trip},
+    **{f"{display.name} / {view}": display.round_trip
+       for display in (*d.DISPLAYS, *d.HDR_DISPLAYS) if display.round_trip
+       for view in (UN_TONE_MAPPED, "Un-tone-mapped (203 nits)") if view in display.views},
 }
 
 
@@ -128,9 +130,13 @@ def test_stated_numbers_are_the_measured_ones(reports: dict) -> None:
         numbers = {"lossless": stated.lossless, "default": stated.default}
         if stated.above_black is not None:
             numbers["lossless_above_black"] = stated.above_black
+        # a display states one RoundTrip for itself and its un-tone-mapped views: the worst
+        # of them sets the number
+        peers = [other for other, same in STATED.items() if same is stated]
         for key, number in numbers.items():
-            assert worst[name, key] <= number <= 2 * worst[name, key], (
-                f"{name}: stated {key} {number:g}, measured {worst[name, key]:.3g}: update "
+            measured = max(worst[peer, key] for peer in peers)
+            assert worst[name, key] <= number <= 2 * measured, (
+                f"{name}: stated {key} {number:g}, measured {measured:.3g}: update "
                 "its RoundTrip in sharprgb/ocio/definitions.py"
             )
     fast = max(error for (name, key), error in worst.items()

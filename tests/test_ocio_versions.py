@@ -22,7 +22,12 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 VENVS = REPO / ".venv-ocio"
 CHECKER = Path(__file__).with_name("ocio_versions") / "check_config.py"
-CONFIGS = [REPO / "ocio" / name for name in ("config.ocio", "config-v2.0.ocio", "config.ocioz")]
+CONFIGS = [REPO / "ocio" / name for name in ("config.ocio", "config-v2.0.ocio", "config.ocioz",
+                                            "config-v2.4.ocio", "config-v2.5.ocio",
+                                            "blender/config.ocio", "blender/config.ocioz",
+                                            "blender/config-v2.4.ocio")]
+#: The profile each of :data:`CONFIGS` declares.
+PROFILES = ["2.1", "2.0", "2.1", "2.4", "2.5", "2.1", "2.1", "2.4"]
 
 #: Every OpenColorIO release on PyPI with Python wheels, newest patch of each minor.
 VERSIONS = ("2.2.1", "2.3.2", "2.4.2", "2.5.1", "2.6.0")
@@ -74,13 +79,25 @@ def run_checker(python: Path, paths: list[Path]) -> tuple[int, dict]:
 
 @pytest.mark.parametrize("version", VERSIONS)
 def test_configs_pass_validate_and_ociocheck(version: str) -> None:
+    """Every config the library can read validates; a newer profile is refused by OCIO itself."""
     returncode, report = run_checker(venv_python(version), CONFIGS)
     assert report["opencolorio"] == version
-    problems = {r["config"]: r["problems"] for r in report["results"] if r["problems"]}
-    assert returncode == 0 and not problems, problems
+    library = tuple(int(part) for part in version.split(".")[:2])
+    readable = [tuple(int(part) for part in p.split(".")) <= library for p in PROFILES]
+    results = report["results"]
+    problems = {r["config"]: r["problems"] for r, ok in zip(results, readable, strict=True)
+                if ok and r["problems"]}
+    assert not problems, problems
+    for result, ok, profile in zip(results, readable, PROFILES, strict=True):
+        if not ok:  # OCIO's own message names the versions; the docs say which file to use
+            assert any("not able to load that config version" in p and profile in p
+                       for p in result["problems"]), result
+    assert returncode == (0 if all(readable) else 1)
     expected = "absent" if version.startswith("2.2.") else "passed"
-    assert [r["ociocheck"] for r in report["results"]] == [expected] * len(CONFIGS)
-    assert [r["profile"] for r in report["results"]] == ["2.1", "2.0", "2.1"]
+    assert [r["ociocheck"] for r, ok in zip(results, readable, strict=True) if ok] == (
+        [expected] * sum(readable))
+    assert [r["profile"] for r, ok in zip(results, readable, strict=True) if ok] == (
+        [p for p, ok in zip(PROFILES, readable, strict=True) if ok])
 
 
 def test_checker_reports_a_config_the_library_cannot_load(tmp_path: Path) -> None:

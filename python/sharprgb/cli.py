@@ -17,7 +17,7 @@ __all__ = ["main", "build_parser", "requested_command"]
 #: Sub-command modules under ``sharprgb.commands``, in the order ``--help`` lists them.
 COMMANDS = (
     "palette", "texture", "validate", "basis", "ocio", "luts", "convert", "illuminants",
-    "artifacts",
+    "artifacts", "blender",
 )
 
 DESCRIPTION = """\

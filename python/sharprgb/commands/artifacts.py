@@ -43,9 +43,11 @@ def run(args: argparse.Namespace) -> int:
     root = Path(args.root)
     parts = args.only or PARTS
     if "ocio" in parts:
-        status = main(["ocio", "build", "--output", str(root / "ocio" / "config.ocio")])
-        if status:
-            return status
+        for host, output in (("generic", root / "ocio" / "config.ocio"),
+                             ("blender", root / "ocio" / "blender" / "config.ocio")):
+            status = main(["ocio", "build", "--host", host, "--output", str(output)])
+            if status:
+                return status
     if "luts" in parts:
         status = main(["luts", "build", "--output", str(root / "luts")])
         if status:

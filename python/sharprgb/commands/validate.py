@@ -9,9 +9,11 @@ from sharprgb.errors import SharpRGBError
 
 DEFAULT_OUT = "out/validation"
 #: Default image width per backend.
-DEFAULT_RESOLUTION = {"pyrender": 512, "mitsuba": 128}
+DEFAULT_RESOLUTION = {"pyrender": 512, "mitsuba": 128, "cycles": 128}
 #: Most pixels a run may ask for: the pyrender backend holds about 5 KB per pixel.
-MAX_PIXELS = {"pyrender": 2048 * 2048, "mitsuba": 1024 * 1024}
+MAX_PIXELS = {"pyrender": 2048 * 2048, "mitsuba": 1024 * 1024, "cycles": 1024 * 1024}
+#: Rendering spaces compared by default (cycles: every working space its Blender offers).
+DEFAULT_SPACES = "xyz,srgb,sharp,acescg,rec2020"
 
 
 def _bands(text: str) -> int | None:
@@ -75,25 +77,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "(pyrender visibility buffer, exact shadows, one mirror bounce), exact where the "
             "theory says so.  --backend mitsuba: Mitsuba 3 path tracing with interreflections "
             "(spectral variant as reference, RGB variant fed the same colors), with a measured "
-            "noise floor."
+            "noise floor.  --backend cycles: Blender's Cycles (headless bpy, CPU), direct light "
+            "and one mirror bounce, colors set by the sharprgb add-on from palettes, against "
+            "the pyrender reference, with a measured noise floor."
         ),
     )
     parser.add_argument("--scene", default="ward2002",
                         help="shipped scene name or TOML scene file (default: ward2002)")
-    parser.add_argument("--backend", choices=("pyrender", "mitsuba"), default="pyrender",
+    parser.add_argument("--backend", choices=("pyrender", "mitsuba", "cycles"),
+                        default="pyrender",
                         help="pyrender: direct light and one mirror bounce, exact (default); "
-                             "mitsuba: Mitsuba 3 path tracing with interreflections")
+                             "mitsuba: Mitsuba 3 path tracing with interreflections; cycles: "
+                             "Blender Cycles, direct light and one mirror bounce")
     parser.add_argument("--resolution", type=_resolution, default=None,
-                        help="image width in pixels (default: 512 pyrender, 128 mitsuba)")
+                        help="image width in pixels (default: 512 pyrender, 128 mitsuba and "
+                             "cycles)")
     parser.add_argument("--quality", choices=("test", "preview", "final"), default="preview",
                         help="mitsuba: samples per pixel of the reference / RGB renders: test "
-                             "128/64, preview 512/256 (default), final 16384/8192")
+                             "128/64, preview 512/256 (default), final 16384/8192; cycles: "
+                             "16, 64, 1024")
     parser.add_argument("--spp", type=_positive, default=None, metavar="N",
-                        help="mitsuba: samples per pixel of every render (overrides --quality; "
-                             "the reference gets 2N)")
-    parser.add_argument("--max-depth", type=_positive, default=16, metavar="N",
+                        help="mitsuba, cycles: samples per pixel of every render (overrides "
+                             "--quality; Mitsuba's reference gets 2N)")
+    parser.add_argument("--max-depth", type=_positive, default=None, metavar="N",
                         help="mitsuba: path depth, 2 = direct light only, 16 = full global "
-                             "illumination with Russian roulette (default: 16)")
+                             "illumination with Russian roulette (default: 16); cycles: 2 "
+                             "only (direct light and one mirror bounce)")
+    parser.add_argument("--blender-version", default=None, metavar="X.Y.Z",
+                        help="cycles: the bpy venv to run (default: the newest in .venv-bpy/)")
     parser.add_argument("--adapt-in", type=_adapt_in, default=None, metavar="sharp,space",
                         help="white balance of the prefiltered renders: sharp (von Kries in "
                              "Sharp, the paper's), space (in the rendering space's own "
@@ -103,9 +114,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="spectral bands of the reference: N boxes over 380-720 nm (69 = "
                              "the paper's) or 1nm, every sample of the integration grid "
                              "(default)")
-    parser.add_argument("--spaces", default="xyz,srgb,sharp,acescg,rec2020",
-                        help="comma-separated rendering spaces "
-                             "(default: xyz,srgb,sharp,acescg,rec2020)")
+    parser.add_argument("--spaces", default=None,
+                        help=f"comma-separated rendering spaces (default: {DEFAULT_SPACES}; "
+                             "cycles: the working spaces its Blender offers)")
     parser.add_argument("--out", default=DEFAULT_OUT,
                         help=f"output folder (default: {DEFAULT_OUT})")
     parser.add_argument("--ocio", default=None,
@@ -165,11 +176,15 @@ def _pass_size(spp: int) -> int:
 
 def _backend(args: argparse.Namespace, resolution: int):
     """The renderer the options ask for (the pyrender one is the default of run_validation)."""
+    if args.backend != "cycles" and args.blender_version is not None:
+        raise SharpRGBError("--blender-version applies to --backend cycles only")
     if args.backend == "pyrender":
-        for option, given in (("--spp", args.spp), ("--max-depth", args.max_depth != 16)):
-            if given:
-                raise SharpRGBError(f"{option} applies to --backend mitsuba only")
+        for option, given in (("--spp", args.spp), ("--max-depth", args.max_depth)):
+            if given is not None:
+                raise SharpRGBError(f"{option} applies to --backend mitsuba or cycles only")
         return None
+    if args.backend == "cycles":
+        return _cycles_backend(args, resolution)
     if args.bands is not None:
         raise SharpRGBError("--bands applies to the pyrender backend only (Mitsuba samples "
                             "wavelengths continuously)")
@@ -179,9 +194,33 @@ def _backend(args: argparse.Namespace, resolution: int):
     if args.spp is not None:
         spp_reference, spp_rgb = 2 * args.spp, args.spp
     settings = MitsubaSettings(resolution=resolution, spp_reference=spp_reference,
-                               spp_rgb=spp_rgb, max_depth=args.max_depth,
+                               spp_rgb=spp_rgb, max_depth=args.max_depth or 16,
                                pass_spp=_pass_size(spp_rgb))
     return MitsubaBackend(settings)
+
+
+def _cycles_backend(args: argparse.Namespace, resolution: int):
+    """Cycles against the pyrender reference; the add-on zip built here, Blender started."""
+    import tempfile
+    from pathlib import Path
+
+    from sharprgb.commands.blender import default_config, package_extension
+    from sharprgb.render.backends import PyrenderBackend
+    from sharprgb.render.cycles.backend import QUALITY, CyclesBackend, CyclesSettings
+
+    if args.max_depth not in (None, 2):
+        raise SharpRGBError("--backend cycles renders direct light and one mirror bounce "
+                            "(--max-depth 2) only; for interreflections use --backend mitsuba")
+    config = default_config()
+    if config is None:
+        raise SharpRGBError("no OCIO config to start Blender with: build it with "
+                            "sharprgb ocio build (ocio/blender/config.ocio)")
+    settings = CyclesSettings(resolution=resolution, spp=args.spp or QUALITY[args.quality],
+                              blender_version=args.blender_version)
+    with tempfile.TemporaryDirectory(prefix="sharprgb-addon-") as folder:
+        addon = package_extension(Path(folder) / "sharprgb-blender.zip", config)
+        # Blender installs the extension before it answers, so the zip can go afterwards.
+        return CyclesBackend(settings, PyrenderBackend(resolution, args.bands), addon, config)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -190,7 +229,7 @@ def run(args: argparse.Namespace) -> int:
     from sharprgb.render.scene import load_scene
     from sharprgb.render.validate import run_validation
 
-    spaces = [s.strip() for s in args.spaces.split(",") if s.strip()]
+    spaces = [s.strip() for s in (args.spaces or DEFAULT_SPACES).split(",") if s.strip()]
     if not spaces:
         raise SharpRGBError("--spaces is empty")
     start = time.perf_counter()
@@ -201,8 +240,12 @@ def run(args: argparse.Namespace) -> int:
         raise SharpRGBError(
             f"--resolution {resolution} gives {width}x{height} = {width * height:,} pixels; the "
             f"{args.backend} backend is limited to {MAX_PIXELS[args.backend]:,} on this machine")
-    _warn_about_lamps(scene, spaces)
     backend = _backend(args, resolution)
+    if args.backend == "cycles":
+        if args.spaces is None:
+            spaces = list(backend.spaces)
+        backend.check_spaces(spaces)
+    _warn_about_lamps(scene, spaces)
     adapt_in = args.adapt_in or (("sharp", "space") if args.backend == "mitsuba" else ("sharp",))
     display = DisplayPipeline(find_ocio_config(args.ocio))
     writer = ReportWriter(args.out, display)

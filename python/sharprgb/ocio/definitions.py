@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sharprgb.spaces import COLOR_SPACES
+from sharprgb.spaces import COLOR_SPACES, ColorSpace
 
 __all__ = [
     "Curve",
@@ -21,6 +21,8 @@ __all__ = [
     "SCENE_SPACES",
     "DisplayDevice",
     "DISPLAYS",
+    "HDR_DISPLAYS",
+    "display_views",
     "DISPLAY_REFERENCE",
     "ViewTransformDefinition",
     "VIEW_TRANSFORMS",
@@ -167,7 +169,7 @@ class SceneSpace:
         Where float32 round trips miss :data:`ROUND_TRIP_GOAL`, the measured numbers.
     """
 
-    space: str | None
+    space: str | ColorSpace | None
     name: str | None = None
     curve: str | None = None
     family: str = "Utility"
@@ -176,13 +178,22 @@ class SceneSpace:
     aliases: tuple[str, ...] = ()
     description: str | None = None
     round_trip: RoundTrip | None = None
+    #: An OCIO BuiltinTransform to ACES2065-1 that defines the space instead (``ACEScc``).
+    to_aces_builtin: str | None = None
+
+    @property
+    def linear(self) -> ColorSpace | None:
+        """The linear space: :attr:`space` looked up in COLOR_SPACES, or given as an object."""
+        if self.space is None or isinstance(self.space, ColorSpace):
+            return self.space
+        return COLOR_SPACES[self.space]
 
     @property
     def ocio_name(self) -> str:
         """The name in the config."""
         if self.name is not None:
             return self.name
-        return COLOR_SPACES[self.space].ocio_name
+        return self.linear.ocio_name
 
 
 #: Names the roles and rules refer to.
@@ -261,8 +272,12 @@ class DisplayDevice:
     """A display: its color space (matrix from XYZ-D65, then a curve) and its views.
 
     ``views`` are view-transform names, in the order the display lists them (``Raw`` is
-    added last); the tone-mapped one also gets an output color space.  ``round_trip``, as
-    for :class:`SceneSpace`, holds for the display's color space and its Un-tone-mapped view.
+    added last); the tone-mapped one also gets an output color space.  A view whose
+    :attr:`ViewTransformDefinition.min_profile` is above the config's is left out.
+    ``round_trip``, as for :class:`SceneSpace`, holds for the display's color space and its
+    Un-tone-mapped view.  ``builtin`` names an OCIO ``DISPLAY - CIE-XYZ-D65_to_...``
+    BuiltinTransform used instead of ``space`` and ``curve`` (the HDR displays: PQ and HLG);
+    ``min_profile`` is the first config profile that carries the display.
     """
 
     name: str
@@ -270,8 +285,12 @@ class DisplayDevice:
     curve: str
     aliases: tuple[str, ...]
     description: str
-    views: tuple[str, ...] = ("Un-tone-mapped", "ACES 1.0 - SDR Video")
+    views: tuple[str, ...] = ("Un-tone-mapped", "ACES 1.0 - SDR Video",
+                              "ACES 2.0 - SDR 100 nits (Rec.709)")
     round_trip: RoundTrip | None = None
+    builtin: str | None = None
+    encoding: str = "sdr-video"
+    min_profile: tuple[int, int] = (2, 0)
 
 
 #: The display-referred reference space (role ``cie_xyz_d65_interchange``).
@@ -296,6 +315,11 @@ class ViewTransformDefinition:
     description: str
     rule: str | None = None
     output_spaces: bool = False
+    min_profile: tuple[int, int] = (2, 0)
+    #: Display-linear gain after the transform: the diffuse white of an HDR un-tone-mapped
+    #: view (OCIO's HDR displays put display XYZ 1.0 at 100 cd/m²).
+    gain: float = 1.0
+    family: str = ""
 
 
 #: View transforms, in ``active_views`` order: a display's default view is the first it has.
@@ -318,6 +342,29 @@ VIEW_TRANSFORMS: tuple[ViewTransformDefinition, ...] = (
         "tone map for P3 screens.",
         rule="Any Scene-linear or Log", output_spaces=True,
     ),
+    ViewTransformDefinition(
+        "Un-tone-mapped (203 nits)", None,
+        "Colorimetric, for HDR displays: scene white 1.0 shown at 203 cd/m², the diffuse "
+        "white of ITU-R BT.2408 (the plain Un-tone-mapped view shows it at 100 cd/m²).",
+        gain=2.03,
+    ),
+    *(ViewTransformDefinition(
+        f"ACES 1.1 - HDR Video ({nits} nits & {gamut} lim)",
+        f"ACES-OUTPUT - ACES2065-1_to_CIE-XYZ-D65 - HDR-VIDEO-{nits}nit-15nit-{key}lim_1.1",
+        f"ACES 1.1 RRT + HDR video ODT ({nits} cd/m² peak, 15 cd/m² at scene 0.18, "
+        f"{gamut} gamut).",
+        rule="Any Scene-linear or Log",
+    ) for nits in (1000, 2000, 4000) for gamut, key in (("Rec.2020", "REC2020"), ("P3", "P3"))),
+    *(ViewTransformDefinition(
+        f"ACES 2.0 - {kind} {nits} nits ({gamut})",
+        f"ACES-OUTPUT - ACES2065-1_to_CIE-XYZ-D65 - {kind}-{nits}nit-{key}_2.0",
+        f"ACES 2.0 output transform, {kind} {nits} cd/m² peak, {gamut} gamut (OCIO 2.4+).",
+        rule="Any Scene-linear or Log", min_profile=(2, 4),
+    ) for kind, nits, gamut, key in (
+        ("SDR", 100, "Rec.709", "REC709"), ("SDR", 100, "P3 D65", "P3-D65"),
+        ("HDR", 1000, "Rec.2020", "REC2020"), ("HDR", 1000, "P3 D65", "P3-D65"),
+        ("HDR", 2000, "Rec.2020", "REC2020"), ("HDR", 4000, "Rec.2020", "REC2020"),
+    )),
 )
 
 #: Displays, in ``active_displays`` order: hosts default to the first.
@@ -327,7 +374,8 @@ DISPLAYS: tuple[DisplayDevice, ...] = (
     DisplayDevice("Display P3 - Display", "p3-d65", "srgb",
                   ("displayp3_display", "srgb_p3d65_display"),
                   "An Apple Display P3 screen: P3 primaries, D65 white, sRGB curve.",
-                  ("Un-tone-mapped", "ACES 1.1 - SDR Video (P3 lim)")),
+                  ("Un-tone-mapped", "ACES 1.1 - SDR Video (P3 lim)",
+                   "ACES 2.0 - SDR 100 nits (P3 D65)")),
     DisplayDevice("Gamma 2.2 Rec.709 - Display", "srgb", "gamma2.2", ("g22_rec709_display",),
                   "A Rec.709 monitor with a pure 2.2 power curve.",
                   round_trip=RoundTrip(1.2e-3, 1.2e-3, 4.7e-6, _POWER_NEAR_BLACK)),
@@ -336,6 +384,73 @@ DISPLAYS: tuple[DisplayDevice, ...] = (
                   "An HD video monitor: Rec.709 primaries, D65 white, BT.1886 (2.4 power).",
                   round_trip=RoundTrip(2.3e-3, 2.3e-3, 7.6e-6, _POWER_NEAR_BLACK)),
 )
+
+_HDR_VIEWS = ("Un-tone-mapped", "Un-tone-mapped (203 nits)")
+
+#: OCIO's PQ and HLG builtins in float32, measured on OCIO 2.2.1 ... 2.6.0 (display and both
+#: un-tone-mapped views; tests/test_ocio_round_trips.py).
+_PQ_CAUSE = (
+    "in OCIO's float32 PQ curve, whose slope near black is ~100x the sRGB curve's and whose "
+    "inverse loses the low bits of the normalised 10 000 cd/m² scale"
+)
+_HLG_CAUSE = (
+    "near black, where HLG's square-root segment has an infinite slope at 0 and the 1000 cd/m² "
+    "OOTF (system gamma 1.2 on luminance) scales the float32 rounding of the dark channels"
+)
+
+
+def _hdr_aces(gamut: str, aces2: tuple[str, ...]) -> tuple[str, ...]:
+    aces1 = tuple(f"ACES 1.1 - HDR Video ({nits} nits & {gamut} lim)" for nits in (1000, 2000,
+                                                                                   4000))
+    return (*aces1, *aces2)
+
+
+#: HDR displays (OCIO's display BuiltinTransforms, display XYZ 1.0 = 100 cd/m²), after the
+#: SDR ones in every menu.  The baked LUTs of ``luts/`` cover the SDR displays only.
+HDR_DISPLAYS: tuple[DisplayDevice, ...] = (
+    DisplayDevice(
+        "Rec.2100-PQ - Display", "rec2020", "", ("rec2100_pq_display", "pq_rec2020_display"),
+        "An HDR screen: Rec.2020 primaries, D65 white, SMPTE ST 2084 (PQ) curve, 10 000 "
+        "cd/m² at code 1.",
+        (*_HDR_VIEWS, *_hdr_aces("Rec.2020", ("ACES 2.0 - HDR 1000 nits (Rec.2020)",
+                                              "ACES 2.0 - HDR 2000 nits (Rec.2020)",
+                                              "ACES 2.0 - HDR 4000 nits (Rec.2020)"))),
+        builtin="DISPLAY - CIE-XYZ-D65_to_REC.2100-PQ", encoding="hdr-video",
+        round_trip=RoundTrip(4.6e-3, 4.6e-3, 2.0e-4, _PQ_CAUSE),
+    ),
+    DisplayDevice(
+        "Rec.2100-HLG - Display", "rec2020", "", ("rec2100_hlg_display", "hlg_rec2020_display"),
+        "An HDR broadcast screen: Rec.2020 primaries, D65 white, ARIB STD-B67 (HLG) curve "
+        "for a 1000 cd/m² display.",
+        (*_HDR_VIEWS, "ACES 1.1 - HDR Video (1000 nits & Rec.2020 lim)",
+         "ACES 2.0 - HDR 1000 nits (Rec.2020)"),
+        builtin="DISPLAY - CIE-XYZ-D65_to_REC.2100-HLG-1000nit", encoding="hdr-video",
+        min_profile=(2, 1), round_trip=RoundTrip(5.9e-3, 5.9e-3, 1.5e-6, _HLG_CAUSE),
+    ),
+    DisplayDevice(
+        "ST2084-P3-D65 - Display", "p3-d65", "", ("st2084_p3d65_display", "pq_p3d65_display"),
+        "An HDR P3 screen (P3-D65 PQ): P3 primaries, D65 white, SMPTE ST 2084 curve.",
+        (*_HDR_VIEWS, *_hdr_aces("P3", ("ACES 2.0 - HDR 1000 nits (P3 D65)",))),
+        builtin="DISPLAY - CIE-XYZ-D65_to_ST2084-P3-D65", encoding="hdr-video",
+        round_trip=RoundTrip(6.8e-3, 6.2e-3, 3.0e-4, _PQ_CAUSE),
+    ),
+)
+
+def display_views(display: DisplayDevice, profile: tuple[int, int] = (2, 1),
+                  view_transforms: tuple[ViewTransformDefinition, ...] = VIEW_TRANSFORMS,
+                  ) -> tuple[str, ...]:
+    """The views of ``display`` a config of ``profile`` carries (Raw not included).
+
+    Examples
+    --------
+    >>> display_views(DISPLAYS[0], (2, 1))
+    ('Un-tone-mapped', 'ACES 1.0 - SDR Video')
+    >>> display_views(DISPLAYS[0], (2, 4))[-1]
+    'ACES 2.0 - SDR 100 nits (Rec.709)'
+    """
+    minimum = {view.name: view.min_profile for view in view_transforms}
+    return tuple(view for view in display.views if minimum[view] <= profile)
+
 
 #: Viewing rules: name → encodings the rule matches.
 VIEWING_RULES: dict[str, tuple[str, ...]] = {"Any Scene-linear or Log": ("log", "scene-linear")}

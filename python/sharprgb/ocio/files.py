@@ -31,7 +31,8 @@ def write_text(path: str | Path, text: str) -> Path:
     return path
 
 
-def archive_bytes(text: str, member: str = "config.ocio") -> bytes:
+def archive_bytes(text: str, member: str = "config.ocio",
+                  files: dict[str, str] | None = None) -> bytes:
     """An OCIO archive (``.ocioz``: a zip) holding ``text`` as ``member``, reproducibly.
 
     The entry is stamped :data:`~sharprgb.io_utils.FIXED_ZIP_TIME` and carries Unix mode
@@ -44,23 +45,25 @@ def archive_bytes(text: str, member: str = "config.ocio") -> bytes:
     >>> oct(stat.S_IMODE(info.external_attr >> 16)), info.date_time
     ('0o644', (1980, 1, 1, 0, 0, 0))
     """
-    entry = zipfile.ZipInfo(member, date_time=FIXED_ZIP_TIME)
-    entry.create_system = 3  # Unix, so that unzip and Python's tools read the mode below
-    entry.external_attr = (stat.S_IFREG | 0o644) << 16
-    entry.compress_type = zipfile.ZIP_DEFLATED
     buffer = io.BytesIO()
     with zipfile.ZipFile(buffer, "w") as archive:
-        archive.writestr(entry, text.encode("utf-8"))
+        for name, content in {member: text, **dict(sorted((files or {}).items()))}.items():
+            entry = zipfile.ZipInfo(name, date_time=FIXED_ZIP_TIME)
+            entry.create_system = 3  # Unix, so that unzip and Python's tools read the mode
+            entry.external_attr = (stat.S_IFREG | 0o644) << 16
+            entry.compress_type = zipfile.ZIP_DEFLATED
+            archive.writestr(entry, content.encode("utf-8"))
     return buffer.getvalue()
 
 
-def write_archive(path: str | Path, text: str) -> Path:
-    """Write :func:`archive_bytes` of ``text`` to ``path`` (atomically); return the path.
+def write_archive(path: str | Path, text: str, files: dict[str, str] | None = None) -> Path:
+    """Write :func:`archive_bytes` of ``text`` (and ``files``, by archive path) to ``path``
+    (atomically); return the path.
 
     A file that already holds those bytes is left untouched.
     """
     path = Path(path)
-    data = archive_bytes(text)
+    data = archive_bytes(text, files=files)
     if not (path.is_file() and path.read_bytes() == data):
         with atomic_write(path, "wb") as handle:
             handle.write(data)

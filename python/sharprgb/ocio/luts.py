@@ -484,7 +484,7 @@ def lut_texts(config: ocio.Config | None = None, cube_size: int = CUBE_SIZE) -> 
         curve_file = f"{lut_stem(display.name, 'Un-tone-mapped')}.spi1d"
         _, display_curve = matrix_and_curve(config.getProcessor(
             ocio.DisplayViewTransform(d.SCENE_LINEAR, display.name, "Un-tone-mapped")))
-        for view in display.views:
+        for view in d.display_views(display):
             label = f"{display.name} / {view}"
             for name, text in bake_display_view(config, display.name, view, cube_size).items():
                 if name.endswith(".cube"):

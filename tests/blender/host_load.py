@@ -1,0 +1,45 @@
+"""In Blender: what the running config offers, as JSON (run with $OCIO set, or without).
+
+Prints the OCIO version Blender links, the scene's display and view after start-up, every
+display with its views, every input color space name, the looks, and in 5.x whether the
+file's config is missing.
+"""
+
+import ast
+import json
+import re
+
+import bpy
+
+
+def choices(owner, prop: str) -> list[str]:
+    """The names a dynamic enum accepts now (RNA lists them only in its TypeError)."""
+    try:
+        setattr(owner, prop, "\x01 no such name")
+    except TypeError as error:
+        found = re.search(r"not found in (\(.*\))", str(error))
+        return list(ast.literal_eval(found.group(1))) if found else []
+    raise AssertionError(f"{prop} accepted a bogus name")
+
+
+scene = bpy.context.scene
+displays = choices(scene.display_settings, "display_device")
+views = {}
+for display in displays:
+    scene.display_settings.display_device = display
+    views[display] = choices(scene.view_settings, "view_transform")
+scene.display_settings.display_device = displays[0]
+image = bpy.data.images.new("probe", 4, 4)
+spaces = choices(image.colorspace_settings, "name")
+looks = choices(scene.view_settings, "look")
+colorspace = getattr(bpy.data, "colorspace", None)
+print(json.dumps({
+    "blender": bpy.app.version_string,
+    "ocio": list(bpy.app.ocio.version),
+    "displays": displays,
+    "views": views,
+    "colorspaces": spaces,
+    "looks": looks,
+    "missing_config": getattr(colorspace, "is_missing_opencolorio_config", None),
+    "working_space": getattr(colorspace, "working_space", None),
+}))

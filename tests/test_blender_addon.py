@@ -1,0 +1,352 @@
+"""The Blender extension: the zip, its plain-Python parts, and its operators in headless Blender.
+
+Expected values come from sharprgb in this venv (the palette computed again, ``light_colors``,
+``Palette.recompute`` for another space), never from the add-on.  Blender stores colors as
+float32, so values agree within 1e-6.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import subprocess
+import tomllib
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bpy_venvs import VERSIONS, blender_datafiles, bpy_python, run_blender
+from sharprgb.commands.blender import ADDON_DIR, default_config, package_extension
+from sharprgb.ocio.locate import repository_config
+from sharprgb.palette import compute_palette, gather_materials
+from sharprgb.palette.tabular import write_json
+from sharprgb.prefilter import light_colors
+from sharprgb.spaces import get_space
+
+SCRIPTS = Path(__file__).parent / "blender"
+ILLUMINANTS = ("A", "FL2")
+TOLERANCE = 1e-6
+#: Versions with a per-file working space.
+WORKING_SPACE_VERSIONS = tuple(v for v in VERSIONS if int(v.split(".")[0]) >= 5)
+
+
+def _plain_module(name: str):
+    """An add-on module that needs no ``bpy``, loaded from its file."""
+    path = ADDON_DIR / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"sharprgb_addon_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def materials():
+    return gather_materials(["colorchecker", "gold"])
+
+
+@pytest.fixture(scope="module")
+def palettes(materials):
+    """The palettes for A and FL2, each with the other as a secondary lamp."""
+    return {i: compute_palette(materials, i, "sharp", secondary=list(ILLUMINANTS))
+            for i in ILLUMINANTS}
+
+
+@pytest.fixture(scope="module")
+def palette_dir(tmp_path_factory, palettes):
+    folder = tmp_path_factory.mktemp("palettes")
+    for name, palette in palettes.items():
+        write_json(palette, folder / f"{name}_sharp.json")
+    (folder / "metamerism.json").write_text('{"not": "a palette"}')  # skipped in a folder
+    return folder
+
+
+@pytest.fixture(scope="module")
+def extension_zip(tmp_path_factory):
+    return package_extension(tmp_path_factory.mktemp("zip") / "sharprgb-blender.zip",
+                             default_config())
+
+
+#: The config builds the add-on must work with: generic, and the Blender-names one if built.
+CONFIGS = tuple(dict.fromkeys([repository_config(), default_config()]))
+
+
+def _blender(version, script, *args, tmp_path, config=None):
+    user = tmp_path / f"user-{version}"
+    user.mkdir(exist_ok=True)
+    return run_blender(version, SCRIPTS / script, *map(str, args),
+                       config=config or default_config(), timeout=300,
+                       env={"BLENDER_USER_RESOURCES": str(user)})
+
+
+def _swatch(palette, name):
+    index = palette.names.index(name)
+    return palette.rgb[index], palette.f82_tint[index]
+
+
+# --- the zip and the parts that run without Blender -----------------------------------------
+
+def test_package_is_reproducible_and_complete(tmp_path, extension_zip):
+    from sharprgb.cli import main
+
+    again = tmp_path / "again.zip"
+    assert main(["blender", "package", "--output", str(again)]) == 0
+    assert again.read_bytes() == extension_zip.read_bytes()
+    with zipfile.ZipFile(extension_zip) as archive:
+        names = archive.namelist()
+        manifest = tomllib.loads(archive.read("blender_manifest.toml").decode())
+        config = archive.read("config/config.ocio").decode()
+        stamps = {info.date_time for info in archive.infolist()}
+    assert {"__init__.py", "operators.py", "palette_file.py", "blender_manifest.toml"} <= set(names)
+    assert "conftest.py" not in names and not any("__pycache__" in n for n in names)
+    assert manifest["schema_version"] == "1.0.0"
+    assert manifest["blender_version_min"] == "4.2.0"
+    assert manifest["type"] == "add-on" and "network" not in manifest.get("permissions", {})
+    assert config == Path(default_config()).read_text()
+    assert stamps == {(1980, 1, 1, 0, 0, 0)}
+
+
+def test_package_bad_config_writes_nothing(tmp_path, capsys):
+    from sharprgb.cli import main
+
+    target = tmp_path / "x.zip"
+    assert main(["blender", "package", "--output", str(target),
+                 "--config", str(tmp_path / "missing.ocio")]) == 2
+    assert "missing.ocio" in capsys.readouterr().err
+    not_ocio = tmp_path / "n.ocio"
+    not_ocio.write_text("hello")
+    assert main(["blender", "package", "--output", str(target), "--config", str(not_ocio)]) == 2
+    assert not target.exists() and list(tmp_path.iterdir()) == [not_ocio]
+
+
+def test_palette_reader(palette_dir, palettes, tmp_path):
+    reader = _plain_module("palette_file")
+    loaded = reader.read_palettes([str(palette_dir)])
+    assert loaded.illuminants == list(ILLUMINANTS)
+    a = loaded.palette("A")
+    np.testing.assert_array_equal(a.swatches["red"]["rgb"], _swatch(palettes["A"], "red")[0])
+    np.testing.assert_array_equal(a.lights["FL2"],
+                                  light_colors(list(ILLUMINANTS), "A", "sharp")[1])
+    assert reader.from_text(reader.to_text(loaded)).illuminants == list(ILLUMINANTS)
+    document = json.loads((palette_dir / "A_sharp.json").read_text())
+    bad = {
+        "schema_version": ({**document, "schema_version": 2}, "schema_version: 2 is not"),
+        "no rgb": ({**document, "materials": [{"name": "x", "kind": "measured"}]},
+                   "materials[0].rgb: missing"),
+        "no space": ({**document, "provenance": {**document["provenance"], "space": {}}},
+                     "provenance.space.key: missing"),
+        "NaN": ({**document, "materials": [{"name": "x", "kind": "metal", "rgb": [1, 1, 1],
+                                            "f82_tint": [1, None, 1]}]},
+                "materials[0].f82_tint: must be three finite numbers"),
+    }
+    for label, (content, message) in bad.items():
+        path = tmp_path / f"{label}.json"
+        path.write_text(json.dumps(content))
+        with pytest.raises(reader.PaletteError, match=message.replace("[", r"\[")):
+            reader.read_palette(str(path))
+    xyz = tmp_path / "xyz.json"
+    write_json(palettes["A"].recompute("xyz"), xyz)
+    with pytest.raises(reader.PaletteError, match="space xyz is not a white-balanced RGB space"):
+        reader.read_palette(str(xyz))
+    other = tmp_path / "D65_srgb.json"
+    write_json(palettes["A"].recompute("srgb"), other)
+    with pytest.raises(reader.PaletteError, match="load palettes of one batch together"):
+        reader.read_palettes([str(palette_dir / "A_sharp.json"), str(other)])
+
+
+def test_config_check_reads_both_builds():
+    check = _plain_module("config_check")
+    generic = Path(default_config()).parents[1] / "config.ocio"
+    for path in {generic, Path(default_config())}:
+        info = check.read_config(str(path))
+        assert info.name.startswith("sharprgb") and info.scene_linear == "Linear Sharp RGB"
+        display = next(iter(info.display_views))
+        assert info.default_view(display) in info.display_views[display]
+        assert check.check_config(["Linear Sharp RGB"], {"OCIO": str(path)})[0] is not None
+        for key in ("sharp", "srgb", "acescg", "rec2020"):  # exact matrices, by name or alias
+            space = get_space(key)
+            np.testing.assert_allclose(info.matrix_from_reference(space.ocio_name),
+                                       space.matrix_from_XYZ_D65, rtol=0, atol=1e-14)
+    info, why = check.check_config(["Linear Rec.709"], {})
+    assert info is None and "no $OCIO set" in why and 'OCIO="' in why
+    info, why = check.check_config(["Linear Rec.709"], {"OCIO": str(generic)})
+    assert info is None and "did not load" in why
+    # 5.0 reads $BLENDER_OCIO first, 4.2 only $OCIO: the first one Blender loaded counts.
+    both = {"BLENDER_OCIO": "/no/such.ocio", "OCIO": str(generic)}
+    assert check.check_config(["Linear Sharp RGB"], both)[0].path == str(generic)
+    info, why = check.check_config(["Linear Rec.709"], both)
+    assert info is None and why.startswith("cannot read the config $BLENDER_OCIO names")
+    commands = check.start_commands("/x/config.ocio")
+    assert commands["Linux/macOS"] == 'OCIO="/x/config.ocio" blender'
+    assert "set \"OCIO=/x/config.ocio\"" in commands["Windows (cmd)"]
+
+
+# --- inside Blender --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_zip_passes_blenders_extension_validator(version, extension_zip):
+    tool = blender_datafiles(version).parent / "scripts/addons_core/bl_pkg/cli/blender_ext.py"
+    run = subprocess.run([str(bpy_python(version)), str(tool), "validate", str(extension_zip)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "Success" in run.stdout
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_zip_installs_and_enables(version, extension_zip, tmp_path):
+    result = _blender(version, "addon_install.py", extension_zip, tmp_path=tmp_path)
+    assert result["module"] == "bl_ext.user_default.sharprgb"
+    assert str(tmp_path) in result["module_file"]  # installed into the temporary user folder
+    assert {"load_palette", "apply_palette", "assign_swatch", "set_lamps", "switch_illuminant",
+            "set_working_space", "set_view", "check_config", "preview_swatches"} <= set(
+        result["operators"])
+    assert result["check"] == {"result": ["FINISHED"], "error": None}
+    assert result["shipped_config"] and result["registered"] and result["unregistered"]
+
+
+@pytest.mark.parametrize("config", CONFIGS, ids=lambda path: path.parent.name)
+@pytest.mark.parametrize("version", VERSIONS)
+def test_operators_set_palette_values(version, config, extension_zip, palette_dir, palettes,
+                                      tmp_path):
+    import PyOpenColorIO as ocio
+
+    result = _blender(version, "addon_operators.py", extension_zip, palette_dir,
+                      tmp_path=tmp_path, config=config)
+    assert all(step["error"] is None for step in result["steps"].values()), result["steps"]
+    states = result["states"]
+    for illuminant, state in (("A", states["A"]), ("FL2", states["FL2"]),
+                              ("A", states["A again"])):
+        palette = palettes[illuminant]
+        materials = state["materials"]
+        for material, swatch in (("red", "red"), ("gold", "gold"), ("plastic", "blue")):
+            rgb, _ = _swatch(palette, swatch)
+            np.testing.assert_allclose(materials[material]["base_color"][:3], rgb, rtol=0,
+                                       atol=TOLERANCE)
+            assert materials[material]["swatch"] == swatch
+        F0, tint = _swatch(palette, "gold")
+        np.testing.assert_allclose(materials["gold"]["specular_tint"][:3], tint, atol=TOLERANCE)
+        assert materials["gold"]["metallic"] == 1.0 and materials["red"]["metallic"] == 0.0
+        assert materials["other"]["base_color"][:3] == pytest.approx([0.8] * 3)  # untouched
+        expected = light_colors(list(ILLUMINANTS), illuminant, "sharp")
+        lights = state["lights"]
+        np.testing.assert_allclose(lights["key"]["color"], expected[0], atol=TOLERANCE)
+        np.testing.assert_allclose(lights["fill"]["color"], expected[1], atol=TOLERANCE)
+        assert lights["plain"]["color"] == [1.0, 1.0, 1.0]  # no spectrum: left alone
+        assert {light["energy"] for light in lights.values()} == {123.0}
+        assert state["dominant"] == illuminant
+    assert states["A again"] == states["A"]  # switching round-trips exactly
+    display = states["A"]["display"]
+    assert states["A"]["view"] == [ocio.Config.CreateFromFile(str(config)).getDefaultView(display),
+                                   "None"]
+    assert states["FL2"]["materials"]["red"] != states["A"]["materials"]["red"]
+    panels = result["panels"]
+    sidebar = [entry[1] for entry in panels["sidebar"] if entry[0] == "label"]
+    assert sidebar[0].startswith("Config: sharprgb") and "Linear Sharp RGB" in sidebar[0]
+    switches = [e for e in panels["sidebar"] if e[:2] == ["operator", "sharprgb.switch_illuminant"]]
+    assert [(e[2], e[3]) for e in switches] == [("A", True), ("FL2", False)]
+    assert ["label", "Swatch: red"] in panels["material"]
+    assert ["label", "Spectrum: FL2"] in panels["light"]
+    assert panels["swatch search"] == ["gold"] and panels["spectrum search"] == ["A", "FL2"]
+    preview = result["preview"]
+    assert preview["colorspace"] == "Linear Sharp RGB"
+    expected_row = [_swatch(palettes["A"], s)[0] for s in ("gold", "blue", "red")]
+    np.testing.assert_allclose(preview["row"], expected_row, atol=TOLERANCE)
+
+
+@pytest.mark.parametrize("version", WORKING_SPACE_VERSIONS)
+def test_rec709_file_detected_and_converted(version, extension_zip, palette_dir, palettes,
+                                            tmp_path):
+    result = _blender(version, "addon_rec709.py", extension_zip, palette_dir,
+                      tmp_path / "rec709.blend", tmp_path=tmp_path)
+    steps = result["steps"]
+    assert steps["opened"].startswith("Linear Rec.709")
+    assert all(step["error"] is None for step in steps.values() if isinstance(step, dict))
+    assert 'sharprgb: warning: this file works in "Linear Rec.709' in result["_log"]
+    assert "Warning: this file works in" in result["_log"]  # check_config's report
+    sharp, rec709 = palettes["A"], palettes["A"].recompute("srgb")
+    to_rec709 = get_space("srgb").matrix_from_XYZ_D65 @ np.linalg.inv(
+        get_space("sharp").matrix_from_XYZ_D65)
+    lamps = light_colors(list(ILLUMINANTS), "A", "sharp") @ to_rec709.T
+    for state, palette, lamp_colors in ((result["rec709"], rec709, lamps),
+                                        (result["converted_file"], sharp, lamps @ np.linalg.inv(
+                                            to_rec709).T),
+                                        (result["sharp"], sharp, None)):
+        for name in ("red", "gold"):
+            rgb, tint = _swatch(palette, name)
+            np.testing.assert_allclose(state["materials"][name]["base_color"][:3], rgb,
+                                       atol=TOLERANCE)
+        np.testing.assert_allclose(state["materials"]["gold"]["specular_tint"][:3], tint,
+                                   atol=TOLERANCE)
+        if lamp_colors is not None:
+            np.testing.assert_allclose(state["lights"]["key"]["color"], lamp_colors[0],
+                                       atol=TOLERANCE)
+            np.testing.assert_allclose(state["lights"]["fill"]["color"], lamp_colors[1],
+                                       atol=TOLERANCE)
+    assert result["converted_file"]["working_space"] == "Linear Sharp RGB"
+    cyan = _swatch(rec709, "cyan")[0]
+    assert cyan[0] < 0 and result["rec709"]["materials"]["cyan"]["base_color"][0] == 0.0
+    np.testing.assert_allclose(result["rec709"]["materials"]["cyan"]["base_color"][1:3],
+                               cyan[1:], atol=TOLERANCE)
+    assert "stores their negative components as 0: cyan" in result["_log"]
+    for state in (result["converted_file"], result["sharp"]):  # in Sharp RGB it fits again
+        np.testing.assert_allclose(state["materials"]["cyan"]["base_color"][:3],
+                                   _swatch(sharp, "cyan")[0], atol=TOLERANCE)
+    # Blender's own conversion alone rounds to 5 decimals and converts the F82 tint as a color.
+    blender = result["blender_converted"]["materials"]["gold"]
+    assert np.abs(np.subtract(blender["base_color"][:3], _swatch(sharp, "gold")[0])).max() < 1e-4
+    assert np.abs(np.subtract(blender["specular_tint"][:3], _swatch(sharp, "gold")[1])).max() > 1e-4
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_bad_input_changes_nothing(version, extension_zip, palette_dir, tmp_path):
+    document = json.loads((palette_dir / "A_sharp.json").read_text())
+    newer = tmp_path / "newer.json"
+    newer.write_text(json.dumps({**document, "schema_version": 99}))
+    no_lights = tmp_path / "no_lights.json"
+    no_lights.write_text(json.dumps({k: v for k, v in document.items() if k != "lights"}))
+    not_json = tmp_path / "broken.json"
+    not_json.write_text("{")
+    result = _blender(version, "addon_bad_input.py", extension_zip, palette_dir, newer, no_lights,
+                      not_json, tmp_path=tmp_path)
+    assert all(step["error"] is None for step in result["setup"])
+    expected = {
+        "newer.json": "newer.json: schema_version: 99 is not one this add-on reads",
+        "no_lights.json": "no_lights.json: lights: missing",
+        "broken.json": "broken.json: line 1: not JSON",
+        "unknown swatch": 'no swatch "no such swatch" in the palette for A',
+        "unknown illuminant": 'no palette loaded for illuminant "D50" (loaded: A, FL2)',
+        "material asks for a missing swatch": 'material "other" asks for swatch "not in the pal',
+        "lamp without a color": 'lamp "key" is D65, but the palette for dominant A',
+        "switch with a lamp without a color": "make the palettes with --secondary D65",
+    }
+    assert set(result["cases"]) == set(expected)
+    for label, message in expected.items():
+        outcome = result["cases"][label]
+        assert outcome["result"] is None and outcome["error"].startswith("Error: "), label
+        assert message in outcome["error"], (label, outcome["error"])
+        assert outcome["unchanged"], label
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_without_the_config_operators_refuse_and_exit_non_zero(version, extension_zip,
+                                                               palette_dir, tmp_path):
+    """Blender started without $OCIO: every operator says how to start it; the script fails."""
+    user = tmp_path / "user"
+    user.mkdir()
+    environment = {k: v for k, v in os.environ.items()
+                   if k not in ("OCIO", "BLENDER_OCIO")}
+    environment["BLENDER_USER_RESOURCES"] = str(user)
+    run = subprocess.run([str(bpy_python(version)), str(SCRIPTS / "addon_no_config.py"),
+                          str(extension_zip), str(palette_dir)], capture_output=True, text=True,
+                         timeout=300, env=environment)
+    assert run.returncode != 0
+    result = json.loads([line for line in run.stdout.splitlines() if line.startswith("{")][-1])
+    assert result["load"]["error"] is None and result["unchanged"]
+    for name, outcome in result["results"].items():
+        assert outcome["result"] is None, name
+        assert "no $OCIO set" in outcome["error"] and 'OCIO="' in outcome["error"], name
+        assert "/sharprgb/config/config.ocio\" blender" in outcome["error"], name
+    assert "RuntimeError" in run.stderr and "no $OCIO set" in run.stderr
+
