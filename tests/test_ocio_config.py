@@ -109,6 +109,17 @@ def test_committed_config_is_current(tmp_path: Path) -> None:
     with zipfile.ZipFile(COMMITTED / "config.ocioz") as archive:
         assert archive.namelist() == ["config.ocio"]  # no LUT files: analytic transforms only
         assert archive.read("config.ocio") == (COMMITTED / "config.ocio").read_bytes()
+    # the Blender build's LUTs (baked from the reimplemented views) travel in its archive
+    luts = sorted(p.name for p in (tmp_path / "blender" / "luts").iterdir())
+    assert luts == sorted(p.name for p in (COMMITTED / "blender" / "luts").iterdir())
+    for name in luts:
+        fresh_lut = (tmp_path / "blender" / "luts" / name).read_text()
+        committed_lut = (COMMITTED / "blender" / "luts" / name).read_text()
+        assert same_up_to_rounding(fresh_lut, committed_lut, 2e-7), (
+            f"ocio/blender/luts/{name} is stale: run `sharprgb artifacts --only ocio`")
+    with zipfile.ZipFile(COMMITTED / "blender" / "config.ocioz") as archive:
+        assert archive.namelist() == ["config.ocio", *(f"luts/{name}" for name in luts)]
+        assert archive.read("config.ocio") == (COMMITTED / "blender" / "config.ocio").read_bytes()
 
 
 def test_rebuild_is_byte_identical(tmp_path: Path) -> None:

@@ -9,6 +9,7 @@ PARTS = (
     "ocio",
     "luts",
     "lut-figures",
+    "view-figures",
     "palette-figures",
     "texture-figures",
     "validation-figures",
@@ -24,7 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="regenerate the committed configs, LUTs and docs pictures",
         description=(
             "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
-            "(sharprgb luts build), docs/images/luts/, docs/images/palettes/, "
+            "(sharprgb luts build), docs/images/luts/, docs/images/hosts/, docs/images/palettes/, "
             "docs/images/textures/, docs/images/validation/ with the results table of "
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
             "few minutes), and docs/images/spaces/ with the tables of docs/spaces.md. "
@@ -56,6 +57,11 @@ def run(args: argparse.Namespace) -> int:
         from sharprgb.ocio.lut_figures import DOC_FIGURE, write_lut_figure
 
         print(write_lut_figure(root / "docs" / DOC_FIGURE, root / "luts"))
+    if "view-figures" in parts:
+        from sharprgb.ocio.view_figures import DOC_FIGURE as VIEW_FIGURE
+        from sharprgb.ocio.view_figures import write_view_figure
+
+        print(write_view_figure(root / "docs" / VIEW_FIGURE, root / "ocio"))
     if "palette-figures" in parts:
         from sharprgb.palette.figures import write_doc_figures
 
