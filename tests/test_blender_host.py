@@ -71,10 +71,16 @@ def test_blender_build_loads_with_no_fallback(version: str) -> None:
                                            "sharprgb:lin_sharp_scene", "lin_sharp_scene")
 
 
-def test_aces_2_views_with_the_profile_2_4_build_on_blender_5() -> None:
+def test_aces_2_views_and_hdr_displays_with_the_profile_2_4_build_on_blender_5() -> None:
     report = _loaded("5.0.1", BLENDER_BUILD_24)
     assert "ACES 2.0" in report["views"]["sRGB"]
     assert "ACES 2.0 - HDR 1000 nits" in report["views"]["Rec.2100-PQ"]
+    # Blender 5 shows HDR (is_hdr) on the PQ and HLG displays, not on the SDR ones
+    assert report["is_hdr"] == {display: display.startswith("Rec.2100")
+                                for display in report["displays"]}
+    generic = _loaded("5.0.1", REPO / "ocio" / "config-v2.4.ocio")
+    assert generic["is_hdr"] == {display: display.startswith(("Rec.2100", "ST2084"))
+                                 for display in generic["displays"]}
 
 
 #: The build each Blender should start with (docs/hosts.md): 4.2 links OCIO 2.3, 5.0 2.4.

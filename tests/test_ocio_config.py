@@ -467,6 +467,9 @@ def test_measured_light_adds_look_named_transform_and_space(tmp_path: Path, caps
     (["--illuminant", "A", "--name", "A, B"], "free of"),
     (["--name", "Lamp"], "--name needs an --illuminant"),
     (["--illuminant", "FL22"], "closest: FL2"),
+    (["--profile", "2.7"], "not one the generator writes"),
+    (["--profile", "two"], "expected MAJOR.MINOR"),
+    (["--host", "blender", "--profile", "1.0"], "not one the generator writes"),
 ])
 def test_bad_build_requests_write_nothing(tmp_path: Path, capsys, arguments, message) -> None:
     bad = tmp_path / "bad.csv"
@@ -486,3 +489,38 @@ def test_clashing_label_is_refused_by_the_library() -> None:
 
 def test_serialize_is_the_archived_text() -> None:
     assert serialize(build_config()) == (COMMITTED / "config.ocio").read_text()
+
+
+def test_interop_ids_from_profile_2_5_and_aliases_everywhere() -> None:
+    """ColorInterop IDs where profile 2.5 carries them; the same strings resolve as aliases in
+    every file, so hosts that hard-code them keep working."""
+    newest = ocio.Config.CreateFromFile(str(COMMITTED / "config-v2.5.ocio"))
+    assert newest.getColorSpace("Linear Sharp RGB").getInteropID() == "sharprgb:lin_sharp_scene"
+    assert newest.getColorSpace("ACEScg").getInteropID() == "lin_ap1_scene"
+    assert newest.getColorSpace("Raw").getInteropID() == "data"
+    assert newest.getColorSpace("sRGB - Display").getInteropID() == "srgb_rec709_display"
+    assert newest.getColorSpace("Rec.2100-PQ - Display").getInteropID() == "pq_rec2020_display"
+    assert newest.getColorSpace("ACEScct").getInteropID() == ""  # not in the recommendations
+    for name in ("config.ocio", "config-v2.0.ocio", "blender/config.ocio"):
+        config = ocio.Config.CreateFromFile(str(COMMITTED / name))
+        assert "Rec.709" in config.getColorSpace("lin_rec709_scene").getName(), name
+        assert config.getColorSpace("lin_ap1_scene").getName() == "ACEScg", name
+    assert "interop_id" not in (COMMITTED / "config.ocio").read_text()
+
+
+def test_blender_build_keeps_sharp_scene_linear_and_blenders_names() -> None:
+    config = ocio.Config.CreateFromFile(str(COMMITTED / "blender" / "config.ocio"))
+    assert config.getColorSpace("scene_linear").getName() == "Linear Sharp RGB"
+    assert config.getColorSpace("data").getName() == "Non-Color"
+    assert config.getColorSpace("Non-Color").isData()
+    assert list(config.getActiveDisplays())[:2] == ["sRGB", "Display P3"]
+    description = config.getDescription()
+    assert "needs OpenColorIO 2.1 or newer" in description and "Blender 3.4" in description
+    twin = ocio.Config.CreateFromFile(str(COMMITTED / "blender" / "config-v2.4.ocio"))
+    assert "needs OpenColorIO 2.4 or newer" in twin.getDescription()
+    # an sRGB-encoded 8-bit value decodes to the same color as Blender's sRGB texture space
+    rgb = np.array([[200, 63, 30]], np.float32) / 255
+    decoded = apply(config, "sRGB", "Linear Rec.709", rgb)
+    codes = rgb.astype(np.float64)
+    expected = np.where(codes <= 0.04045, codes / 12.92, ((codes + 0.055) / 1.055) ** 2.4)
+    np.testing.assert_allclose(decoded, expected, atol=2e-6)

@@ -24,10 +24,11 @@ def choices(owner, prop: str) -> list[str]:
 
 scene = bpy.context.scene
 displays = choices(scene.display_settings, "display_device")
-views = {}
+views, hdr = {}, {}
 for display in displays:
     scene.display_settings.display_device = display
     views[display] = choices(scene.view_settings, "view_transform")
+    hdr[display] = getattr(scene.view_settings, "is_hdr", None)  # 5.x only
 scene.display_settings.display_device = displays[0]
 image = bpy.data.images.new("probe", 4, 4)
 spaces = choices(image.colorspace_settings, "name")
@@ -38,6 +39,7 @@ print(json.dumps({
     "ocio": list(bpy.app.ocio.version),
     "displays": displays,
     "views": views,
+    "is_hdr": hdr,
     "colorspaces": spaces,
     "looks": looks,
     "missing_config": getattr(colorspace, "is_missing_opencolorio_config", None),
