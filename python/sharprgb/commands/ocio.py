@@ -48,6 +48,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     build.add_argument("--illuminant", action="append", default=[], metavar="FILE",
                        help="a measured light (CSV / CGATS / Argyll .sp) or any illuminant "
                             "name; adds its adaptation to D65")
+    build.add_argument("--basis", action="append", default=[], metavar="FIT.json",
+                       help="a rendering basis from `sharprgb basis fit` to add as a "
+                            "scene-linear space with its own von Kries looks (repeatable)")
+    build.add_argument("--basis-scene-linear", action="store_true",
+                       help="make the (one) --basis scene_linear, rendering and default_float")
     build.add_argument("--name", action="append", default=[],
                        help="what the config calls the --illuminant of the same position")
     build.set_defaults(func=run_build)
@@ -55,6 +60,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run_build(args: argparse.Namespace) -> int:
     """Build the configs; return 0."""
+    from sharprgb.basis.space import fitted_space
     from sharprgb.ocio.adaptation import adaptation_for
     from sharprgb.ocio.config_files import default_output, write_configs
     from sharprgb.ocio.hosts import HOSTS
@@ -66,9 +72,16 @@ def run_build(args: argparse.Namespace) -> int:
                                                                      strict=True)]
     host = HOSTS[args.host]
     profiles = [_profile(text) for text in args.profile] or None
-    paths = write_configs(args.output or default_output(host), extra, host, profiles)
+    if args.basis_scene_linear and len(args.basis) != 1:
+        raise SharpRGBError("--basis-scene-linear needs exactly one --basis")
+    bases = [fitted_space(path) for path in args.basis]
+    paths = write_configs(args.output or default_output(host), extra, host, profiles, bases,
+                          args.basis_scene_linear)
     for path in paths.values():
         print(f"wrote {path}")
+    for basis in bases:
+        print(f'added "{basis.ocio_name}"' + (" as scene_linear" if args.basis_scene_linear
+                                               else ""))
     for adaptation in extra:
         print(f'added "{adaptation.look_name}", "{adaptation.named_transform_name}" and '
               f'"{adaptation.color_space_name}"')

@@ -17,6 +17,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Iterator, Sequence
 
+import numpy as np
 import PyOpenColorIO as ocio
 
 from sharprgb import __version__
@@ -42,7 +43,7 @@ from sharprgb.ocio.transforms import (
     set_interop_id,
 )
 from sharprgb.rgb_prefilter import rgb_prefilter_matrix
-from sharprgb.spaces import COLOR_SPACES
+from sharprgb.spaces import COLOR_SPACES, ColorSpace
 
 __all__ = [
     "PROFILE",
@@ -284,9 +285,40 @@ def _checked_adaptations(extra: Sequence[Adaptation]) -> list[Adaptation]:
     return adaptations
 
 
+def _add_basis(config: ocio.Config, basis: ColorSpace,
+               adaptations: Sequence[Adaptation]) -> None:
+    """A fitted basis as a scene-linear space, with a von Kries look and named transform in
+    its own primaries per adaptation (its matrix takes D65 to (1, 1, 1))."""
+    config.addColorSpace(
+        ocio.ColorSpace(
+            ocio.REFERENCE_SPACE_SCENE, name=basis.ocio_name, aliases=list(basis.aliases),
+            family="Fitted basis", encoding="scene-linear", bitDepth=ocio.BIT_DEPTH_F32,
+            description=(f"{basis.description} White-balance in its own primaries (the looks "
+                         f"and named transforms '... in {basis.ocio_name}'; materials: "
+                         "sharprgb palette --adapt-in space)."),
+            categories=["file-io", "working-space"],
+            fromReference=matrix_transform(basis.matrix_from_XYZ_D65),
+        )
+    )
+    for adaptation in adaptations:
+        gains = np.diag(1.0 / (basis.matrix_from_XYZ_D65 @ adaptation.white_XYZ))
+        what = (f"Von Kries white balance in {basis.ocio_name} of {adaptation.description}: "
+                "its white becomes D65.")
+        config.addLook(ocio.Look(name=f"{adaptation.look_name} in {basis.ocio_name}",
+                                 processSpace=basis.ocio_name, transform=matrix_transform(gains),
+                                 description=what))
+        config.addNamedTransform(
+            ocio.NamedTransform(
+                name=f"{adaptation.label} to D65 - {basis.ocio_name} von Kries",
+                family="Adaptation", description=f"{what} Acts on {basis.ocio_name} values.",
+                forwardTransform=matrix_transform(gains), categories=["file-io"],
+            )
+        )
+
+
 def build_config(
     extra_adaptations: Sequence[Adaptation] = (), profile: tuple[int, int] = PROFILE,
-    host: Host = GENERIC,
+    host: Host = GENERIC, bases: Sequence[ColorSpace] = (), basis_scene_linear: bool = False,
 ) -> ocio.Config:
     """Build and validate the sharprgb OCIO config.
 
@@ -301,6 +333,12 @@ def build_config(
         display), (2, 4) adds the ACES 2.0 views, (2, 5) the interop IDs.
     host
         Which build (:data:`sharprgb.ocio.hosts.HOSTS`): the generic names or Blender's.
+    bases
+        Fitted rendering bases (:func:`sharprgb.basis.space.fitted_space`) to add as
+        scene-linear spaces, each with the adaptations as looks and named transforms in its
+        own primaries.
+    basis_scene_linear
+        Make the (single) basis ``scene_linear``, ``rendering`` and ``default_float``.
 
     Returns
     -------
@@ -329,6 +367,13 @@ def build_config(
         _add_adaptation(config, adaptation)
     for adaptation in adaptations:
         _add_texture_spaces(config, adaptation, host.texture_inputs)
+    for basis in bases:
+        _add_basis(config, basis, adaptations)
+    if basis_scene_linear:
+        if len(bases) != 1:
+            raise SharpRGBError("--basis-scene-linear needs exactly one --basis")
+        for role in ("scene_linear", "rendering", "default_float"):
+            config.setRole(role, bases[0].ocio_name)
     if host.output_spaces:
         add_output_spaces(config, host, profile)
     add_view_outputs(config, host, profile)

@@ -19,6 +19,7 @@ from sharprgb.ocio.adaptation import Adaptation
 from sharprgb.ocio.config_blender import LUT_FOLDER, lut_texts
 from sharprgb.ocio.files import write_archive, write_text
 from sharprgb.ocio.hosts import GENERIC, PROFILES, Host, profile_label
+from sharprgb.spaces import ColorSpace
 
 __all__ = ["output_paths", "write_configs", "default_output"]
 
@@ -67,6 +68,7 @@ def output_paths(output: str | Path, host: Host = GENERIC,
 def write_configs(
     output: str | Path = "ocio/config.ocio", extra_adaptations: Sequence[Adaptation] = (),
     host: Host = GENERIC, profiles: Sequence[tuple[int, int]] | None = None,
+    bases: Sequence[ColorSpace] = (), basis_scene_linear: bool = False,
 ) -> dict[str, Path]:
     """Build the config of ``host`` at each profile and write them and the ``.ocioz``.
 
@@ -82,7 +84,8 @@ def write_configs(
     """
     profiles = list(profiles or host.profiles)
     paths = output_paths(output, host, profiles)
-    texts = [generator.serialize(generator.build_config(extra_adaptations, profile, host))
+    texts = [generator.serialize(generator.build_config(extra_adaptations, profile, host,
+                                                        bases, basis_scene_linear))
              for profile in profiles]
     luts = lut_texts() if host.lut_views else {}
     if not luts and any("FileTransform" in text for text in texts):
