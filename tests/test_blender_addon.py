@@ -350,3 +350,55 @@ def test_without_the_config_operators_refuse_and_exit_non_zero(version, extensio
         assert "/sharprgb/config/config.ocio\" blender" in outcome["error"], name
     assert "RuntimeError" in run.stderr and "no $OCIO set" in run.stderr
 
+
+
+def _layer_pixels(path: Path, layer: str = "Composite.Combined") -> np.ndarray:
+    import OpenImageIO as oiio
+
+    image = oiio.ImageBuf(str(path))
+    names = image.spec().channelnames
+    channels = [names.index(f"{layer}.{c}") for c in "RGB"]
+    return image.get_pixels(oiio.FLOAT)[..., channels]
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_light_groups_render_each_lamp_with_its_own_prefiltered_materials(
+        version, extension_zip, palette_dir, palettes, tmp_path):
+    """Issue 15's light groups in a .blend: one view layer per lamp spectrum, the materials
+    switched per layer, the compositor's sum = Σ_L (material prefiltered for L) ⊙ (light of
+    L's lamps), the lamps colored for the dominant illuminant."""
+    out = tmp_path / "out"
+    out.mkdir()
+    result = _blender(version, "addon_light_groups.py", extension_zip, palette_dir, out,
+                      tmp_path=tmp_path)
+    assert all(step["error"] is None for step in result["steps"].values()), result["steps"]
+    layers = result["layers"]
+    assert layers["ViewLayer"]["use"] is False and result["disabled"] == "ViewLayer"
+    assert sorted(layers) == ["ViewLayer", "sharprgb A", "sharprgb FL2"]  # no duplicates
+    for illuminant in ILLUMINANTS:
+        layer = layers[f"sharprgb {illuminant}"]
+        assert layer["use"] and layer["groups"] == [f"sharprgb_{illuminant}"]
+        red, _ = _swatch(palettes[illuminant], "red")
+        gold, tint = _swatch(palettes[illuminant], "gold")
+        np.testing.assert_allclose(layer["values"]["sharprgb_red"], red, atol=TOLERANCE)
+        np.testing.assert_allclose(layer["values"]["sharprgb_gold"], gold, atol=TOLERANCE)
+        np.testing.assert_allclose(layer["values"]["sharprgb_gold_tint"], tint, atol=TOLERANCE)
+    assert result["lightgroups"] == {"key": "sharprgb_A", "fill": "sharprgb_FL2"}
+    expected = light_colors(list(ILLUMINANTS), "A", "sharp")  # dominant A: key white
+    np.testing.assert_allclose(result["lights"]["key"], expected[0], atol=TOLERANCE)
+    np.testing.assert_allclose(result["lights"]["fill"], expected[1], atol=TOLERANCE)
+    assert result["links"]["red"] == [["sharprgb_red", "Base Color"]]
+    assert result["links"]["gold"] == [["sharprgb_gold", "Base Color"],
+                                       ["sharprgb_gold_tint", "Specular Tint"]]
+    # The red plane (left half, a pure Lambertian): the compositor's sum against each group
+    # alone with white materials times the palette of its illuminant.  Both renders trace
+    # the same samples, so they agree to float rounding (measured 1.7e-8).
+    composite = _layer_pixels(out / "layers.exr")[:, 1:7]
+    total = sum(_swatch(palettes[i], "red")[0] * _layer_pixels(out / f"white-{i}.exr")[:, 1:7]
+                for i in ILLUMINANTS)
+    assert composite.min() > 1e-3
+    np.testing.assert_allclose(composite, total, rtol=1e-5, atol=1e-7)
+    # and it is not what one palette would give (the groups matter)
+    one = _swatch(palettes["A"], "red")[0] * sum(
+        _layer_pixels(out / f"white-{i}.exr")[:, 1:7] for i in ILLUMINANTS)
+    assert np.abs(one - composite).max() > 1e-3

@@ -1,5 +1,6 @@
 """The add-on's operators: check the config, set working space and view, load and apply palettes,
-set lamps, switch the dominant illuminant, preview swatches.
+set lamps, switch the dominant illuminant, set up per-illuminant light groups, preview
+swatches.
 
 Every operator that changes the scene plans all its edits first (:mod:`.scene_edits`); on any
 problem it reports one ``ERROR`` line and returns ``{'CANCELLED'}`` with nothing changed (run
@@ -18,6 +19,7 @@ from bpy.props import BoolProperty, CollectionProperty, StringProperty
 
 from . import config_check
 from .colors import Converter
+from .light_groups import plan_light_groups
 from .palette_file import PaletteError, read_palettes
 from .scene_edits import (
     DOMINANT_KEY,
@@ -367,6 +369,20 @@ class SHARPRGB_OT_switch_illuminant(_SceneOperator, bpy.types.Operator):
         return _switch_edits(context, checked_config(), self.illuminant)
 
 
+class SHARPRGB_OT_setup_light_groups(_SceneOperator, bpy.types.Operator):
+    """Render each lamp spectrum with the materials prefiltered for it, summed (Cycles light
+    groups and one view layer per spectrum): direct light exact under every lamp"""
+
+    bl_idname = "sharprgb.setup_light_groups"
+    bl_label = "Set Up Light Groups"
+
+    def plan(self, context):
+        info = checked_config()
+        palettes = stored_palettes(context.scene)
+        return plan_light_groups(bpy, context.scene, palettes, dominant(context.scene, palettes),
+                                 lambda palette: _converter(info, palette)[0])
+
+
 class SHARPRGB_OT_tag_lamp(_SceneOperator, bpy.types.Operator):
     """Say which spectrum the selected lamps emit (sets their sharprgb_illuminant)"""
 
@@ -447,6 +463,7 @@ CLASSES = (
     SHARPRGB_OT_assign_swatch,
     SHARPRGB_OT_set_lamps,
     SHARPRGB_OT_switch_illuminant,
+    SHARPRGB_OT_setup_light_groups,
     SHARPRGB_OT_tag_lamp,
     SHARPRGB_OT_preview_swatches,
 )

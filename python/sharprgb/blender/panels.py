@@ -110,6 +110,7 @@ class SHARPRGB_PT_sidebar(bpy.types.Panel):
         row.prop(scene.sharprgb, "swatch", text="")
         row.operator("sharprgb.assign_swatch", text="Assign")
         layout.operator("sharprgb.preview_swatches", icon="IMAGE_DATA")
+        layout.operator("sharprgb.setup_light_groups", icon="LIGHT")
 
 
 class SHARPRGB_PT_material(bpy.types.Panel):
