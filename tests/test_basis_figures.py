@@ -15,7 +15,6 @@ from sharprgb.basis.candidates import standard_bases
 from sharprgb.basis.doc_figures import DOC_CASES, FIGURE, FOLDER, write_basis_doc
 from sharprgb.basis.fit import FitSettings
 from sharprgb.basis.objective import evaluate
-from sharprgb.basis.paths import sample_paths
 from sharprgb.commands.basis import _inputs
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
@@ -53,11 +52,11 @@ def test_committed_fit_numbers_are_what_the_code_computes(stem):
     assert {k: fit[k] for k in FitSettings().as_dict()} == FitSettings().as_dict(), STALE
     dominant, secondary = DOC_CASES[stem]
     args = argparse.Namespace(scene="ward2002", materials=None, illuminant=dominant,
-                              secondary=[secondary])
-    materials, lights, _ = _inputs(args)
+                              secondary=[secondary], path_weights=None,
+                              paths=f"{fit['bounces'][0]}-{fit['bounces'][1]}",
+                              count=fit["count"], seed=fit["seed"], folds=5)
+    materials, lights, _, paths = _inputs(args)  # weighted by ward2002's geometry
     assert list(materials.names) == fit["materials"]
-    paths = sample_paths(materials, lights, fit["bounces"][1], fit["count"], fit["seed"],
-                         fit["bounces"][0])
     bases = {**standard_bases(), "fit": np.array(document["matrix_from_XYZ_D65"])}
     for key, matrix in bases.items():
         summary = evaluate(matrix, paths, fit["path_y"])

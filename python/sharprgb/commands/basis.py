@@ -83,6 +83,9 @@ def _common(parser: argparse.ArgumentParser) -> None:
                         help="dominant light (default with --scene: its first light)")
     parser.add_argument("--secondary", action="append", default=[], metavar="LIGHT",
                         help="a further light of another spectrum (repeatable)")
+    parser.add_argument("--path-weights", choices=("scene", "uniform"), default=None,
+                        help="with --scene: weight paths by the scene's geometry (lamp flux, "
+                             "form factors, what the camera sees; the default) or uniformly")
     parser.add_argument("--paths", default="1-4", metavar="N-M",
                         help="bounces per path, e.g. 1-4 (default) or 2")
     parser.add_argument("--count", type=int, default=2000, help="paths to sample (default 2000)")
@@ -100,11 +103,16 @@ def _bounces(text: str) -> tuple[int, int]:
 
 
 def _scene_inputs(name: str):
-    """Materials (spectra) and lights of a validation scene."""
-    from sharprgb.palette.materials import metal_material
+    """Materials (spectra), lights, source and the loaded validation scene."""
     from sharprgb.render.scene import load_scene
 
     scene = load_scene(name)
+    return (*_scene_materials(scene), scene)
+
+
+def _scene_materials(scene):
+    from sharprgb.palette.materials import metal_material
+
     names, spectra = [], []
     for key, material in scene.materials.items():
         if material.reflectance is not None:
@@ -126,8 +134,11 @@ def _inputs(args: argparse.Namespace):
 
     if args.scene and args.materials:
         raise SharpRGBError("give --scene or --materials, not both")
+    if args.path_weights == "scene" and not args.scene:
+        raise SharpRGBError("--path-weights scene needs --scene (the geometry to weight by)")
+    scene = None
     if args.scene:
-        names, spectra, lights, source = _scene_inputs(args.scene)
+        names, spectra, lights, source, scene = _scene_inputs(args.scene)
     else:
         from sharprgb.palette.materials import gather_materials
 
@@ -149,7 +160,22 @@ def _inputs(args: argparse.Namespace):
         light = get_illuminant(name)
         if light.name not in [known.name for known in lights]:
             lights.append(light)
-    return materials_on_grid(names, spectra, source), tuple(lights), source
+    materials = materials_on_grid(names, spectra, source)
+    paths = None
+    if scene is not None and args.path_weights != "uniform":
+        paths = _scene_paths(scene, materials, tuple(lights), args)
+        source += " (paths weighted by its geometry: lamp flux, form factors, camera)"
+    return materials, tuple(lights), source, paths
+
+
+def _scene_paths(scene, materials, lights, args):
+    """Paths drawn as ``scene`` weighs them (:mod:`sharprgb.basis.scene_weights`)."""
+    from sharprgb.basis.scene_weights import sample_scene_paths, scene_transport
+
+    settings = _settings(args)
+    transport = scene_transport(scene, materials.names, seed=settings.seed)
+    return sample_scene_paths(materials, lights, transport, settings.max_bounces,
+                              settings.count, settings.seed, settings.min_bounces)
 
 
 def _settings(args: argparse.Namespace):
@@ -186,12 +212,12 @@ def run_fit(args: argparse.Namespace) -> int:
 
     output = Path(args.output)
     ensure_writable_dir(output.parent if str(output.parent) else ".")
-    materials, lights, source = _inputs(args)
+    materials, lights, source, paths = _inputs(args)
     settings = _settings(args)
     fit_settings = FitSettings() if args.regularisation is None else FitSettings(
         regularisation=args.regularisation)
-    paths = sample_paths(materials, lights, settings.max_bounces, settings.count, settings.seed,
-                         settings.min_bounces)
+    paths = paths or sample_paths(materials, lights, settings.max_bounces, settings.count,
+                                  settings.seed, settings.min_bounces)
     result = fit_basis(paths, fit_settings, starts=standard_bases())
     study = basis_study(materials, lights, result.matrix, settings, not args.no_held_out, paths)
     _print(study)
@@ -206,9 +232,9 @@ def run_recommend(args: argparse.Namespace) -> int:
     from sharprgb.basis.space import read_fit_matrix
     from sharprgb.basis.study import basis_study
 
-    materials, lights, _ = _inputs(args)
+    materials, lights, _, paths = _inputs(args)
     fitted = read_fit_matrix(args.fit)[0] if args.fit else None
-    study = basis_study(materials, lights, fitted, _settings(args), not args.no_held_out)
+    study = basis_study(materials, lights, fitted, _settings(args), not args.no_held_out, paths)
     _print(study, args.markdown)
     return 0
 
