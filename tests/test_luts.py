@@ -96,7 +96,8 @@ def test_committed_luts_are_current(config: ocio.Config, manifest: dict) -> None
     written = {f["name"]: f["sha256"] for f in manifest["files"]}
     assert set(written) == set(fresh), "luts/ is stale: run `sharprgb luts build`"
     assert manifest["cube_size"] == CUBE_SIZE
-    on_disk = {p.name for p in LUTS.iterdir()} - {"README.md", "manifest.json"}
+    # luts/textures/ (the Jakob 2019 texture CLFs) has its own manifest and test
+    on_disk = {p.name for p in LUTS.iterdir() if p.is_file()} - {"README.md", "manifest.json"}
     assert on_disk <= set(written), f"not in the manifest: {sorted(on_disk - set(written))}"
     # The 3D LUTs (about 40 MB) may be left out of a checkout; every other file must be there.
     missing = set(written) - on_disk

@@ -12,6 +12,7 @@ PARTS = (
     "view-figures",
     "palette-figures",
     "texture-figures",
+    "texture-luts",
     "validation-figures",
     "validation-gi",
     "basis-figures",
@@ -26,7 +27,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
             "(sharprgb luts build), docs/images/luts/, docs/images/hosts/, docs/images/palettes/, "
-            "docs/images/textures/, docs/images/validation/ with the results table of "
+            "docs/images/textures/, luts/textures/ (the Jakob 2019 texture CLFs, about a "
+            "minute), docs/images/validation/ with the results table of "
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
             "few minutes), and docs/images/spaces/ with the tables of docs/spaces.md. "
             "Tests fail when the committed ones are stale."
@@ -72,6 +74,10 @@ def run(args: argparse.Namespace) -> int:
         from sharprgb.texture.figures import write_texture_figure
 
         print(write_texture_figure(root / "docs" / TEXTURE_FIGURE))
+    if "texture-luts" in parts:
+        status = main(["texture", "luts", "--output", str(root / "luts" / "textures")])
+        if status:
+            return status
     if "validation-figures" in parts:
         from sharprgb.render.doc_figures import write_validation_doc_figures
 

@@ -37,6 +37,7 @@ examples:
   sharprgb texture 'library/**/*.exr' -i FL2 --out-dir out/lib --dask
   sharprgb texture 'library/*.hdr' -i D50 --out-dir out/lib --dask tcp://scheduler:8786
   sharprgb texture albedo.png --rgb-space srgb-texture -i FL2 -o albedo_FL2.exr
+  sharprgb texture luts -i FL2 -i A --output luts/textures   # Jakob 2019 CLF LUTs
 """
 
 _ADDRESS = re.compile(r"^([a-z]+://|[\w.\-]+:\d+$)")
@@ -122,6 +123,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="run on dask.distributed: a LocalCluster, or the scheduler at this address",
     )
     run_on.add_argument("--workers", type=int, default=2, help="LocalCluster workers (default 2)")
+    parser.add_argument("--lut-size", type=int, default=None, metavar="N",
+                        help="`texture luts`: LUT3D size (default 33)")
     parser.set_defaults(func=run)
 
 
@@ -144,6 +147,8 @@ def run(args: argparse.Namespace) -> int:
     from sharprgb.texture.convert import Options, Target, convert_texture, open_texture
     from sharprgb.texture.rgb import resolve_rgb_space
 
+    if args.inputs[:1] == ["luts"]:  # `sharprgb texture luts` (a folder named luts: ./luts)
+        return _run_luts(args)
     inputs = list(args.inputs)
     if args.dask not in (None, "local") and not _ADDRESS.match(args.dask):
         inputs.insert(0, args.dask)  # `--dask folder/`: the folder is an input, not an address
@@ -220,3 +225,20 @@ def run(args: argparse.Namespace) -> int:
     for row in failed:
         print(f"sharprgb: error: {row['message']}", file=sys.stderr)
     return 2 if failed else 0
+
+
+def _run_luts(args: argparse.Namespace) -> int:
+    """``sharprgb texture luts``: bake the Jakob 2019 prefiltering CLFs and measure them."""
+    from sharprgb.commands.palette import illuminant_names
+    from sharprgb.palette.batch import resolve_illuminants
+    from sharprgb.texture.jakob_luts import CUBE_SIZE, DEFAULT_ILLUMINANTS, build_texture_luts
+
+    if len(args.inputs) > 1 or args.out_dir:
+        raise SharpRGBError("`texture luts` takes no inputs: give --illuminant and --output DIR")
+    illuminants = resolve_illuminants(illuminant_names(args) or list(DEFAULT_ILLUMINANTS))
+    paths = build_texture_luts(args.output or "luts/textures", illuminants,
+                               args.lut_size or CUBE_SIZE)
+    if not args.quiet:
+        for path in paths:
+            print(path)
+    return 0
