@@ -45,6 +45,7 @@ bench: setup
 	$(BIN)/python benchmarks/texture.py
 	$(BIN)/python benchmarks/render.py
 	$(BIN)/python benchmarks/render_gi.py
+	$(BIN)/python benchmarks/render_cycles.py
 
 lint: setup
 	$(BIN)/ruff check python tests benchmarks

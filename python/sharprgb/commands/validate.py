@@ -77,9 +77,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "(pyrender visibility buffer, exact shadows, one mirror bounce), exact where the "
             "theory says so.  --backend mitsuba: Mitsuba 3 path tracing with interreflections "
             "(spectral variant as reference, RGB variant fed the same colors), with a measured "
-            "noise floor.  --backend cycles: Blender's Cycles (headless bpy, CPU), direct light "
-            "and one mirror bounce, colors set by the sharprgb add-on from palettes, against "
-            "the pyrender reference, with a measured noise floor."
+            "noise floor.  --backend cycles: Blender's Cycles (headless bpy, CPU), colors set "
+            "by the sharprgb add-on from palettes; direct light and one mirror bounce against "
+            "the pyrender reference, or with --max-depth above 2 interreflections against "
+            "Mitsuba's, with a measured noise floor."
         ),
     )
     parser.add_argument("--scene", default="ward2002",
@@ -88,7 +89,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         default="pyrender",
                         help="pyrender: direct light and one mirror bounce, exact (default); "
                              "mitsuba: Mitsuba 3 path tracing with interreflections; cycles: "
-                             "Blender Cycles, direct light and one mirror bounce")
+                             "Blender Cycles (default direct light and one mirror bounce)")
     parser.add_argument("--resolution", type=_resolution, default=None,
                         help="image width in pixels (default: 512 pyrender, 128 mitsuba and "
                              "cycles)")
@@ -101,8 +102,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "--quality; Mitsuba's reference gets 2N)")
     parser.add_argument("--max-depth", type=_positive, default=None, metavar="N",
                         help="mitsuba: path depth, 2 = direct light only, 16 = full global "
-                             "illumination with Russian roulette (default: 16); cycles: 2 "
-                             "only (direct light and one mirror bounce)")
+                             "illumination with Russian roulette (default: 16); cycles: 2 = "
+                             "direct light and one mirror bounce against pyrender (default), "
+                             "more = interreflections against Mitsuba's spectral reference")
     parser.add_argument("--blender-version", default=None, metavar="X.Y.Z",
                         help="cycles: the bpy venv to run (default: the newest in .venv-bpy/)")
     parser.add_argument("--adapt-in", type=_adapt_in, default=None, metavar="sharp,space",
@@ -208,19 +210,28 @@ def _cycles_backend(args: argparse.Namespace, resolution: int):
     from sharprgb.render.backends import PyrenderBackend
     from sharprgb.render.cycles.backend import QUALITY, CyclesBackend, CyclesSettings
 
-    if args.max_depth not in (None, 2):
-        raise SharpRGBError("--backend cycles renders direct light and one mirror bounce "
-                            "(--max-depth 2) only; for interreflections use --backend mitsuba")
+    max_depth = args.max_depth or 2
+    if max_depth > 2 and args.bands is not None:
+        raise SharpRGBError("--bands applies to the pyrender reference (--max-depth 2) only")
     config = default_config()
     if config is None:
         raise SharpRGBError("no OCIO config to start Blender with: build it with "
                             "sharprgb ocio build (ocio/blender/config.ocio)")
     settings = CyclesSettings(resolution=resolution, spp=args.spp or QUALITY[args.quality],
-                              blender_version=args.blender_version)
+                              blender_version=args.blender_version, max_depth=max_depth)
+    if settings.direct:
+        reference = PyrenderBackend(resolution, args.bands)
+    else:  # interreflections: the Mitsuba spectral reference of the same depth
+        from sharprgb.render.mitsuba.backend import MitsubaBackend, MitsubaSettings
+
+        spp_reference = 2 * settings.spp
+        reference = MitsubaBackend(MitsubaSettings(
+            resolution=resolution, spp_reference=spp_reference, spp_rgb=1,
+            max_depth=max_depth, pass_spp=_pass_size(spp_reference)))
     with tempfile.TemporaryDirectory(prefix="sharprgb-addon-") as folder:
         addon = package_extension(Path(folder) / "sharprgb-blender.zip", config)
         # Blender installs the extension before it answers, so the zip can go afterwards.
-        return CyclesBackend(settings, PyrenderBackend(resolution, args.bands), addon, config)
+        return CyclesBackend(settings, reference, addon, config)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -273,7 +284,10 @@ def run(args: argparse.Namespace) -> int:
           f"{time.perf_counter() - start:.1f} s ({result.backend})")
     if result.noise_floor:
         noise = result.noise_floor
-        print(f"noise floor (reference vs reference): dE94 {noise['de94_p50']:.2f} / "
+        # Cycles against pyrender's exact reference measures its own renders' noise.
+        exact_reference = result.settings.get("reference") == "pyrender"
+        compared = "render vs render" if exact_reference else "reference vs reference"
+        print(f"noise floor ({compared}): dE94 {noise['de94_p50']:.2f} / "
               f"{noise['de94_p98']:.2f}, dE2000 {noise['de2000_p50']:.2f} / "
               f"{noise['de2000_p98']:.2f} (50% / 98%)")
     if not exact["applies"] and result.backend != "pyrender":

@@ -4,12 +4,16 @@ A backend is given a scene and returns, per lighting, the spectral reference's X
 per RGB render, the image in the rendering space.  It never computes a color of its own: the
 RGB colors come in as :class:`~sharprgb.render.shading.RGBTables` (the same prefilter the
 palettes use), and the comparison, metrics and report are shared
-(:mod:`sharprgb.render.validate`).  Two backends exist:
+(:mod:`sharprgb.render.validate`).  Three backends exist:
 
 * :class:`PyrenderBackend` (the default and the exactness proof): pyrender's visibility
   buffer, float64 shading, direct light and one mirror bounce;
 * :class:`sharprgb.render.mitsuba.backend.MitsubaBackend`: Mitsuba 3 path tracing with
-  interreflections, spectral variant as reference, RGB variant as the renderer.
+  interreflections, spectral variant as reference, RGB variant as the renderer;
+* :class:`sharprgb.render.cycles.backend.CyclesBackend`: Blender's Cycles, colors set by the
+  sharprgb add-on, against the pyrender reference (Mitsuba's with interreflections); a
+  backend with ``second_render`` (its own noise) gets its noise floor from two seeds of its
+  renders when its reference is exact.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from sharprgb.render.shading import RGBTables
 __all__ = ["Frame", "Backend", "PyrenderBackend", "BACKENDS"]
 
 #: Backend names ``sharprgb validate --backend`` accepts.
-BACKENDS = ("pyrender", "mitsuba")
+BACKENDS = ("pyrender", "mitsuba", "cycles")
 
 
 @dataclass(frozen=True, eq=False)

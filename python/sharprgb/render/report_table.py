@@ -101,6 +101,10 @@ def _transport(result: ValidationResult) -> str:
         what = "direct light only" if depth <= 2 else f"global illumination, max depth {depth}"
         return (f"path-traced in Mitsuba 3 ({what}; {settings['spp']['reference']} spp "
                 f"reference, {settings['spp']['rgb']} spp RGB)")
+    if result.backend == "cycles":
+        return (f"rendered in Cycles (Blender {settings.get('blender', '?')}; "
+                f"{settings.get('transport', '')}; {settings.get('spp')} spp), against the "
+                f"{settings.get('reference', 'pyrender')} backend's spectral reference")
     return "direct light with shadows plus one mirror bounce"
 
 
@@ -108,8 +112,10 @@ def _noise_line(result: ValidationResult) -> list[str]:
     noise = result.noise_floor
     if not noise:
         return []
+    what = ("the RGB renders against themselves" if result.backend == "cycles"
+            else "the spectral reference against itself")
     return [
-        f"Noise floor (the spectral reference against itself, independent seeds; worst "
+        f"Noise floor ({what}, independent seeds; worst "
         f"lighting): ΔE94 {noise['de94_p50']:.2f} / {noise['de94_p98']:.2f}, ΔE2000 "
         f"{noise['de2000_p50']:.2f} / {noise['de2000_p98']:.2f} (50 % / 98 %).  In each row "
         "the lowest 98th percentile is in bold, and so is every cell within that floor of "

@@ -409,6 +409,7 @@ def run_validation(
                           for s in scene.surfaces] + [False])
     gold = conductor[surface]
     pixel_lights = frame.pixel_lights
+    noisy = hasattr(backend, "second_render")  # renders with their own noise (Cycles)
 
     rows: list[Row] = []
     exact_cases: list[dict] = []
@@ -486,6 +487,19 @@ def run_validation(
                 de94, de2000 = delta_e_maps(lab_reference, _lab(display_xyz, Y_n, white))
                 timings["delta_e_s"] += time.perf_counter() - t0
                 stats = _delta_e_stats(de94, de2000)
+                if second_of is None and noisy and adapt == "sharp" and \
+                        case.method != "groups" and not any(
+                            n["lighting"] == case.lighting.name
+                            and n["white"] == case.white_name for n in noise_cases):
+                    # A noisy renderer against an exact reference: its noise is the ΔE between
+                    # two renders of the same colors with independent random numbers.
+                    second = backend.second_render(rgb_table, case.light_indices)
+                    noise_cases.append({
+                        "lighting": case.lighting.name, "white": case.white_name,
+                        "space": space, **_delta_e_stats(*delta_e_maps(
+                            _lab(display_xyz, Y_n, white),
+                            _lab(second @ to_display.T, Y_n, white))),
+                    })
                 dominant = None if case.dominant is None else case.dominant.name
                 rows.append(Row(
                     lighting=case.lighting.name,
@@ -540,7 +554,7 @@ def run_validation(
                                display_xyz=display_xyz, white_Y=Y_n, de94=de94, de2000=de2000,
                                case=case, shape=(height, width))
                 progress.advance()
-    exactness = _exactness(exact_cases, bands, pixel_lights is not None)
+    exactness = _exactness(exact_cases, bands, pixel_lights is not None, noisy)
     geometry = {
         **frame.geometry,
         "gold_pixels": int(gold.sum()),
@@ -558,9 +572,11 @@ def run_validation(
     noise_floor = None
     if noise_cases:
         noise_floor = {
-            "method": "the spectral reference rendered twice with independent random numbers; "
-                      "ΔE between the two, per lighting and white; differences between "
-                      "table cells below the worst of these are ties",
+            "method": getattr(backend, "noise_method",
+                              "the spectral reference rendered twice with independent random "
+                              "numbers; ΔE between the two, per lighting and white; "
+                              "differences between table cells below the worst of these are "
+                              "ties"),
             "cases": noise_cases,
             **{key: max(n[key] for n in noise_cases)
                for key in ("de94_p50", "de94_p98", "de2000_p50", "de2000_p98")},
@@ -586,12 +602,14 @@ def run_validation(
     )
 
 
-def _exactness(exact_cases: list[dict], bands: int | None, classes_known: bool) -> dict:
+def _exactness(exact_cases: list[dict], bands: int | None, classes_known: bool,
+               noisy: bool = False) -> dict:
     worst = max([c["expected_exact"]["de94_max"] or 0.0 for c in exact_cases], default=0.0)
     # The bound is a property of the reference integrating on the prefilter's own grid; with
     # coarse box bands the same numbers measure the coarser quadrature instead.  With global
     # illumination no pixel is exact by construction (every light reaches it by some path).
-    applies = bands is None and classes_known
+    # A path-traced render against the exact reference is exact only to within its noise.
+    applies = bands is None and classes_known and not noisy
     exactness = {
         "threshold_de94": EXACTNESS_THRESHOLD,
         "applies": applies,
@@ -610,6 +628,9 @@ def _exactness(exact_cases: list[dict], bands: int | None, classes_known: bool) 
             "every non-gold pixel: with interreflections no pixel is exact by construction, "
             "so these numbers are errors, not a check"
         )
+    if noisy:
+        exactness["noisy_renders"] = ("the RGB renders are path traced: compare expected_exact "
+                                      "with the noise floor, not with the threshold")
     return exactness
 
 
