@@ -93,3 +93,13 @@ def test_bad_basis_requests_write_nothing(tmp_path: Path, capsys, arguments, mes
     error = capsys.readouterr().err.strip()
     assert error.startswith("sharprgb: error:") and message in error and "\n" not in error
     assert not output.parent.exists()
+
+
+def test_validate_with_a_basis_the_preview_config_lacks_fails_before_rendering(
+        tmp_path: Path, capsys) -> None:
+    out = tmp_path / "report"
+    assert main(["validate", "--resolution", "16", "--spaces", f"sharp,fit:{FIT}", "--quiet",
+                 "--out", str(out)]) == 2
+    error = capsys.readouterr().err.strip()
+    assert f'no color space "{NAME}"' in error and "--basis FIT.json" in error
+    assert "\n" not in error and not out.exists()

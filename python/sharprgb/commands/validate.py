@@ -239,6 +239,7 @@ def run(args: argparse.Namespace) -> int:
     from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
     from sharprgb.render.scene import load_scene
     from sharprgb.render.validate import run_validation
+    from sharprgb.spaces import get_space
 
     spaces = [s.strip() for s in (args.spaces or DEFAULT_SPACES).split(",") if s.strip()]
     if not spaces:
@@ -259,6 +260,8 @@ def run(args: argparse.Namespace) -> int:
     _warn_about_lamps(scene, spaces)
     adapt_in = args.adapt_in or (("sharp", "space") if args.backend == "mitsuba" else ("sharp",))
     display = DisplayPipeline(find_ocio_config(args.ocio))
+    for space in spaces:  # the previews need each space: fail before rendering, not after
+        display.require(get_space(space).ocio_name)
     writer = ReportWriter(args.out, display)
     options = {"backend": backend, "adapt_in": adapt_in, "image_sink": writer}
     if args.quiet:

@@ -92,10 +92,19 @@ class DisplayPipeline:
         self.view = view or config.getDefaultView(display)
         self._processors: dict[str, object] = {}
 
+    def require(self, color_space: str) -> None:
+        """Raise now (before any rendering) if the previews of ``color_space`` cannot be made."""
+        self._processor(color_space)
+
     def _processor(self, color_space: str):
         if color_space not in self._processors:
             if self.config.getColorSpace(color_space) is None:
-                raise SharpRGBError(f'the OCIO config has no color space "{color_space}"')
+                hint = ""
+                if "fitted basis" in color_space:
+                    hint = ("; build a config with it (sharprgb ocio build --basis FIT.json "
+                            "--output DIR/config.ocio) and pass --ocio DIR/config.ocio")
+                raise SharpRGBError(f'the OCIO config has no color space "{color_space}"'
+                                    f"{hint}")
             transform = self._ocio.DisplayViewTransform(
                 src=color_space, display=self.display, view=self.view
             )
