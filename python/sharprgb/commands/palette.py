@@ -9,6 +9,7 @@ from pathlib import Path
 from rich.console import Console
 
 from sharprgb.errors import SharpRGBError
+from sharprgb.memory import require
 
 __all__ = ["register", "run"]
 
@@ -49,6 +50,13 @@ examples:
   sharprgb palette --inconstancy --materials paints.cxf --illuminant A --illuminant FL2 \\
       --illuminant LED-B3 --pair "red,red 2" --out-dir out/inconstancy
 """
+
+
+#: Bytes per material of every (illuminant, space) palette held at once, and of writing one
+#: file (tracemalloc, 20 000 materials, 2 illuminants × 2 spaces: computing 451 per material and
+#: palette; writing JSON 659, USDA 420 on the Python side, CSV 8).
+PALETTE_BYTES_PER_MATERIAL = 512
+WRITE_BYTES_PER_MATERIAL = 1024
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -244,6 +252,10 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.condition and not any(i.kind == "CxF3 file" for i in materials.inputs):
         raise SharpRGBError("--condition chooses a CxF3 measurement condition; no CxF3 file given")
+    palettes = len(illuminants) * len(spaces)
+    require(len(materials) * (palettes * PALETTE_BYTES_PER_MATERIAL + WRITE_BYTES_PER_MATERIAL),
+            f"{len(materials):,} materials × {palettes} palette(s)",
+            hint="split the materials into several files or give fewer illuminants and spaces")
     options = WriteOptions(shader=args.shader, mtlx_colorspace=args.mtlx_colorspace)
     settings = dict(
         display_white=args.display_white,

@@ -236,6 +236,7 @@ def _cycles_backend(args: argparse.Namespace, resolution: int):
 
 def run(args: argparse.Namespace) -> int:
     """Run the validation and write the report."""
+    from sharprgb.memory import estimate_validate_bytes, require
     from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
     from sharprgb.render.scene import load_scene
     from sharprgb.render.validate import run_validation
@@ -252,6 +253,8 @@ def run(args: argparse.Namespace) -> int:
         raise SharpRGBError(
             f"--resolution {resolution} gives {width}x{height} = {width * height:,} pixels; the "
             f"{args.backend} backend is limited to {MAX_PIXELS[args.backend]:,} on this machine")
+    require(estimate_validate_bytes(scene, resolution, args.backend),
+            f"validate at {width}x{height} on {args.backend}", scene.path, "lower --resolution")
     backend = _backend(args, resolution)
     if args.backend == "cycles":
         if args.spaces is None:

@@ -10,6 +10,7 @@ space and writes through a temporary file in the output's folder (the file side 
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
@@ -21,7 +22,8 @@ import OpenImageIO as oiio
 import PyOpenColorIO as ocio
 
 from sharprgb.errors import InputError, SharpRGBError, UnknownNameError, closest_names
-from sharprgb.ocio.images import read_image, rgb_indices, write_image
+from sharprgb.memory import require
+from sharprgb.ocio.images import _native_stderr, read_image, rgb_indices, write_image
 
 __all__ = [
     "Conversion",
@@ -395,6 +397,34 @@ def _convert_pixels(
     return tuple(spec.channelnames[i] for i in indices)
 
 
+def image_bytes(path: Path, unpremultiply: bool = False) -> int:
+    """Peak bytes :func:`convert_image` allocates for the image ``path``, from its header.
+
+    Twice each subimage's pixels as read (the array, OpenImageIO's codec buffers), plus an RGB
+    copy past 4 channels.  Measured (``ru_maxrss`` rise over a 16×16 conversion): 2048² RGBA
+    half 42.5 MiB against 64 (0.66), float 74.6 against 128 (0.58), 5-channel half 58.4
+    against 110 (0.53), 4096² RGBA half 138 against 256 (0.54).  Unopenable images count 0.
+    """
+    with warnings.catch_warnings(), _native_stderr(path):
+        warnings.simplefilter("ignore")  # read_image reports the same text
+        image = oiio.ImageInput.open(str(path))
+        if image is None:
+            oiio.geterror()  # clear it: read_image raises its own
+            return 0
+        total, subimage = 0, 0
+        try:
+            while image.seek_subimage(subimage, 0):
+                spec = image.spec()
+                formats = spec.channelformats or (spec.format,)
+                half = not unpremultiply and all(f == oiio.TypeHalf for f in formats)
+                texels = spec.width * spec.height * max(1, spec.depth) * (2 if half else 4)
+                total += texels * (2 * spec.nchannels + (3 if spec.nchannels > 4 else 0))
+                subimage += 1
+        finally:
+            image.close()
+    return total
+
+
 def convert_image(
     input_path: str | Path,
     output_path: str | Path,
@@ -457,6 +487,9 @@ def convert_image(
         source = found[0] if isinstance(found, tuple) else found  # (name, rule index)
     processor, what = build_processor(config, source, target, display, view, looks)
     unpremultiply = unpremultiply and not _is_linear(processor)  # a matrix commutes with alpha
+    if input_path.is_file():
+        require(image_bytes(input_path, unpremultiply), "converting the image", input_path,
+                "convert a smaller image or split it into tiles")
     specs, pixels = read_image(input_path, unpremultiply)
     converted = tuple(
         _convert_pixels(data, spec, processor, unpremultiply, threads)

@@ -7,9 +7,12 @@ Both detect the dialect from the content, never the file name, and raise
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 from sharprgb.errors import InputError
+from sharprgb.memory import format_bytes, require
+from sharprgb.readers.bulk import SAMPLE_BYTES, estimate_read_bytes
 from sharprgb.readers.cgats import IDENTIFIERS, parse_cgats
 from sharprgb.readers.common import Parsed, finish
 from sharprgb.readers.delimited import parse_delimited
@@ -47,6 +50,7 @@ def _split_lines(text: str) -> list[str]:
 def _parse(path: str | Path) -> Parsed:
     source = str(path)
     try:
+        _require_memory(path)
         data = Path(path).read_bytes()
     except OSError as error:
         raise InputError(source, f"cannot read the file: {error.strerror or error}") from None
@@ -70,6 +74,16 @@ def _parse(path: str | Path) -> Parsed:
     if decoding:
         parsed.notes.append(decoding)
     return parsed
+
+
+def _require_memory(path: str | Path) -> None:
+    """Refuse up front a table too large to read within the memory budget (OSError: _parse's)."""
+    size = os.stat(path).st_size
+    if size < SAMPLE_BYTES:
+        return
+    nbytes, cells = estimate_read_bytes(path, size)
+    require(nbytes, f"reading about {cells:,} values ({format_bytes(size)} of text)", path,
+            "split the file into smaller ones")
 
 
 def read_spectra(path: str | Path, condition: str | None = None) -> SpectralSet:

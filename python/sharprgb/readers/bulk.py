@@ -9,9 +9,23 @@ path, which then raises the precise :class:`~sharprgb.errors.InputError`.
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import numpy as np
 
-__all__ = ["PlainRows"]
+__all__ = ["PlainRows", "estimate_read_bytes"]
+
+#: Peak bytes per cell while reading a table, beyond one byte per byte of the file (tracemalloc,
+#: files of 20 000-50 000 rows × 82 cells): plain rows read by numpy 18 (measured 13.3 with
+#: 4-decimal values, 18.2 with one-digit cells), rows split in Python (quotes, decimal commas,
+#: CGATS) 120 (measured 110 for a decimal-comma CSV, 111 for CGATS).
+PLAIN_CELL_BYTES = 18
+CAREFUL_CELL_BYTES = 120
+#: Bytes read from the start of a file to estimate its cells per byte.
+SAMPLE_BYTES = 1 << 16
+
+_CGATS = re.compile(rb"^\s*(BEGIN_DATA|NUMBER_OF_FIELDS|CGATS|CTI\d|SPECT)", re.MULTILINE)
 
 
 class PlainRows:
@@ -70,3 +84,39 @@ class PlainRows:
     def lines(self) -> list[int]:
         """The 1-based line of each row."""
         return [line for line, _ in self.rows]
+
+
+def estimate_read_bytes(path: str | Path, size: int) -> tuple[int, int]:
+    """Peak bytes and number of cells to read the ``size``-byte text table ``path``, estimated
+    from its first :data:`SAMPLE_BYTES` before the file is read.
+
+    Cells per byte come from the sampled data lines (the header and a cut last line left out);
+    whether they take numpy's plain path or the careful one follows :class:`PlainRows`' test.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "t.csv"
+    >>> _ = path.write_text("nm,a,b\\n400,0.5,0.25\\n700,0.5,0.25\\n")
+    >>> estimate_read_bytes(path, path.stat().st_size)
+    (159, 7)
+    """
+    with open(path, "rb") as handle:
+        head = handle.read(SAMPLE_BYTES)
+    careful = bool(_CGATS.search(head))
+    lines = head.decode("latin-1").splitlines()
+    whole = lines[:-1] if len(head) == SAMPLE_BYTES else lines  # the last one cut by the sample
+    data = [line for line in whole[1:] if line.strip() and not line.lstrip().startswith("#")]
+    data = data or lines  # lines longer than the sample: their start stands for the rest
+    cells = sampled = 0
+    for line in data:
+        # A comma beside a tab or semicolon is a decimal comma (as parse_delimited reads it).
+        delimiter = next((d for d in "\t;," if d in line), None)
+        width = max(line.count(delimiter) + 1 if delimiter else 0, len(line.split()))
+        careful = careful or '"' in line or delimiter != "," and "," in line
+        cells += width
+        sampled += len(line) + 1
+    per_byte = cells / sampled if sampled else 0.5  # one-character cells: the worst case
+    total = int(size * per_byte)
+    per_cell = CAREFUL_CELL_BYTES if careful else PLAIN_CELL_BYTES
+    return size + total * per_cell, total

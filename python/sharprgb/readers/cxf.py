@@ -26,6 +26,7 @@ from defusedxml import DefusedXmlException
 from defusedxml.ElementTree import DefusedXMLParser
 
 from sharprgb.errors import InputError
+from sharprgb.memory import require
 from sharprgb.spectra import SpectralSet
 
 __all__ = [
@@ -304,6 +305,10 @@ def read_cxf(path: str | Path) -> CxFDocument:
     """
     source = str(path)
     try:
+        # Parsed element tree and values: 7.3 × the file (tracemalloc, a 7.5 MB, 5000-object
+        # book written by sharprgb); 12 leaves room for denser XML.
+        require(12 * Path(path).stat().st_size, "parsing the CxF3 file", source,
+                "split the swatch book")
         data = Path(path).read_bytes()
     except OSError as error:
         raise InputError(source, f"cannot read the file: {error.strerror or error}") from None

@@ -41,7 +41,8 @@ GI_TABLE_END = "<!-- end of gi table -->"
 #: Modules whose code decides how the path tracer is fed and compared (relative to the
 #: sharprgb package).  The colorimetry below them (prefilter, spaces, illuminants) is covered
 #: by the direct-light table's staleness test, which re-renders.
-_SOURCES = ("render/shading.py", "render/validate.py", "render/scene.py",
+_SOURCES = ("render/shading.py", "render/validate.py", "render/validate_cases.py",
+            "render/scene.py",
             "render/scene_model.py", "render/scene_shapes.py", "render/mitsuba/backend.py",
             "render/mitsuba/scene_dict.py", "render/mitsuba/conductor_fit.py")
 

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from sharprgb.errors import SharpRGBError
+from sharprgb.memory import TRIANGLE_BYTES, require
 from sharprgb.render.raycast import Raycaster, TriangleBVH, intersect_triangles
 from sharprgb.render.scene import Scene
 
@@ -141,6 +142,9 @@ class SceneMesh:
 
 def scene_mesh(scene: Scene) -> SceneMesh:
     """Gather the scene's surfaces into one :class:`SceneMesh`."""
+    triangles = sum(len(surface.faces) for surface in scene.surfaces)
+    require(triangles * TRIANGLE_BYTES, f"the scene's {triangles:,} triangles", scene.path,
+            "use fewer sphere subdivisions or smaller meshes")
     vertices, faces, normals, face_surface, hierarchies = [], [], [], [], []
     vertex_offset = 0
     for index, surface in enumerate(scene.surfaces):

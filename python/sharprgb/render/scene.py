@@ -389,6 +389,11 @@ def load_scene(name_or_path: str | Path = "ward2002") -> Scene:
     entries = data.get("objects")
     if not isinstance(entries, list) or not entries:
         raise InputError(path, "no [[objects]]", field="objects")
+    from sharprgb.memory import require
+    from sharprgb.render.scene_shapes import objects_bytes
+
+    require(objects_bytes(entries, path), f"building {len(entries)} objects", path,
+            "use fewer sphere subdivisions or smaller meshes")
     objects = tuple(build_object(i, table, materials, path) for i, table in enumerate(entries))
     surfaces = [s for o in objects for s in o.surfaces]
     if len(surfaces) > 254:

@@ -9,10 +9,11 @@ import numpy as np
 import trimesh
 
 from sharprgb.errors import InputError, closest_names
+from sharprgb.memory import TRIANGLE_BYTES, require
 from sharprgb.render.scene_fields import check_keys, number, resolve, vector
 from sharprgb.render.scene_model import BOX_FACES, SceneObject, Surface
 
-__all__ = ["SHAPE_KEYS", "build_object", "check_placement", "winding_number"]
+__all__ = ["SHAPE_KEYS", "build_object", "check_placement", "objects_bytes", "winding_number"]
 
 SHAPE_KEYS = {
     "box": ("min", "max", "inward", "faces"),
@@ -21,6 +22,40 @@ SHAPE_KEYS = {
     "mesh": ("file", "scale", "translate"),
 }
 _OBJECT_KEYS = ("name", "shape", "material")
+#: Peak bytes of ``trimesh.load`` per byte of mesh file (tracemalloc, a 327 680-triangle
+#: sphere): OBJ 6.3, binary PLY 10.6, binary STL 11.3.
+MESH_FILE_FACTOR = 12
+#: Bytes per triangle of a built sphere surface (vertices, normals, faces; tracemalloc: 72 held,
+#: 118 peak while trimesh subdivides).
+SPHERE_TRIANGLE_BYTES = 120
+
+
+def objects_bytes(entries, path: Path) -> int:
+    """Estimated peak bytes of building and gathering the scene file's ``[[objects]]`` tables,
+    from their shapes alone (spheres: 20·4^subdivisions triangles; meshes: the file size), so a
+    scene too large for memory is refused before any surface exists.
+
+    Examples
+    --------
+    >>> objects_bytes([{"shape": "sphere", "subdivisions": 7}, {"shape": "box"}], Path("."))
+    249044480
+    """
+    total = 0
+    for table in entries if isinstance(entries, list) else []:
+        if not isinstance(table, dict):
+            continue
+        shape = table.get("shape")
+        if shape == "sphere":
+            subdivisions = table.get("subdivisions", 5)
+            if isinstance(subdivisions, int) and 1 <= subdivisions <= 7:
+                total += 20 * 4**subdivisions * (SPHERE_TRIANGLE_BYTES + TRIANGLE_BYTES)
+        elif shape == "mesh":
+            source = resolve(path, str(table.get("file", "")))
+            if source.is_file():
+                total += MESH_FILE_FACTOR * source.stat().st_size
+        else:
+            total += 12 * TRIANGLE_BYTES
+    return total
 
 
 def _quad(center: np.ndarray, u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -113,6 +148,8 @@ def build_object(index: int, table, materials: dict, path: Path) -> SceneObject:
     source = resolve(path, str(table.get("file", "")))
     if not source.is_file():
         raise InputError(path, f"mesh file not found: {source}", field=f"{where}.file")
+    require(MESH_FILE_FACTOR * source.stat().st_size, "reading the mesh", source,
+            "decimate the mesh")
     try:
         mesh = trimesh.load(source, force="mesh", process=True)
     except Exception as error:  # trimesh raises many types for unreadable files

@@ -19,8 +19,9 @@ import numpy as np
 
 from sharprgb.errors import InputError
 from sharprgb.illuminants import Illuminant
+from sharprgb.memory import require
 from sharprgb.spaces import ColorSpace
-from sharprgb.texture.cube import TextureSource
+from sharprgb.texture.cube import TextureSource, rows_per_chunk
 from sharprgb.texture.matrix import TexelMatrix, texel_matrix
 from sharprgb.texture.provenance import (
     input_sha256,
@@ -37,11 +38,15 @@ __all__ = [
     "open_texture",
     "convert_texture",
     "stream_texture",
+    "texture_bytes",
     "SPECTRAL_SUFFIXES",
 ]
 
 #: File endings read as spectral cubes (``.exr`` may also be an RGB texture).
 SPECTRAL_SUFFIXES = (".exr", ".hdr")
+#: Bytes a conversion holds whatever the chunk: the SHA-256 thread's 8 MiB block, OpenEXR's
+#: decoder and encoder buffers (measured 45 MiB, rounded up).
+TEXTURE_FIXED_BYTES = 64 * 2**20
 #: File endings read as RGB textures.
 RGB_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".tx")
 
@@ -123,6 +128,11 @@ def convert_texture(
     Rows: ``file, output, illuminant, space, status (written | skipped), seconds``.
     """
     started = time.perf_counter()
+    require(texture_bytes(source, len(targets), options),
+            f"prefiltering {source.width}×{source.height} texels of {source.channels} bands into "
+            f"{len(targets)} output(s)", source.path,
+            "leave out --tiled (scanline outputs are streamed)" if options.tiled
+            else "use a smaller texture")
     settings_of = (options.display_white, options.cat, options.observer)
     encoding = (options.pixel_type, options.tiled)
     matrices = [texel_matrix(source, t.illuminant, t.space, *settings_of) for t in targets]
@@ -162,6 +172,36 @@ def convert_texture(
         rows.append(_row(source, target, "written", seconds))
     order = {str(t.path): i for i, t in enumerate(targets)}
     return sorted(rows, key=lambda row: order[row["output"]])
+
+
+def texture_bytes(source: TextureSource, targets: int, options: Options = Options()) -> int:
+    """Peak bytes :func:`stream_texture` allocates to write ``targets`` outputs of ``source``.
+
+    Per chunk of rows: four float32 copies of every stored channel (OpenImageIO's buffer, the
+    array it returns, a reordered or converted copy, the decoder's), the stacked product
+    (3 channels per target) and one output's contiguous copy; tiled outputs add every target's
+    whole RGB image (filled chunk by chunk, then mip-mapped) and OpenImageIO's copy of one; plus
+    :data:`TEXTURE_FIXED_BYTES`.  Measured (rise of ``ru_maxrss`` over a 16×8 conversion, a
+    2048×1024×31-band EXR to 2 targets): chunks of 33 / 132 / 264 rows 72 / 170 / 262 MiB
+    against 98 / 201 / 338 MiB estimated (0.73 / 0.85 / 0.78); tiled, 132 rows, 210 MiB
+    against 273 (0.77).
+
+    Examples
+    --------
+    >>> cube = TextureSource("t.exr", "openexr", "reflective", 1024, 2048, np.arange(31.0))
+    >>> [round(texture_bytes(cube, 2, Options(tiled=t)) / 2**20) for t in (False, True)]
+    [201, 273]
+    """
+    stored = source.channels
+    channels = source.details.get("channels") if isinstance(source.details, dict) else None
+    if channels:  # an EXR reads the stored range first..last, holes included
+        stored = max(channels) - min(channels) + 1
+    rows = min(source.height, options.chunk_rows or rows_per_chunk(source.width, stored))
+    texel = rows * source.width * 4
+    total = TEXTURE_FIXED_BYTES + texel * (4 * stored + 3 * targets + 3)
+    if options.tiled:
+        total += source.height * source.width * 3 * 4 * (targets + 1)
+    return total
 
 
 def stream_texture(
