@@ -15,6 +15,7 @@ PARTS = (
     "texture-luts",
     "validation-figures",
     "validation-gi",
+    "cycles-figures",
     "basis-figures",
 )
 
@@ -30,7 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "docs/images/textures/, luts/textures/ (the Jakob 2019 texture CLFs, about a "
             "minute), docs/images/validation/ with the results table of "
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
-            "few minutes), and docs/images/spaces/ with the tables of docs/spaces.md. "
+            "few minutes), docs/images/blender/ (Cycles renders, about two minutes), and "
+            "docs/images/spaces/ with the tables of docs/spaces.md. "
             "Tests fail when the committed ones are stale."
         ),
     )
@@ -87,6 +89,11 @@ def run(args: argparse.Namespace) -> int:
         from sharprgb.render.doc_gi import write_gi_doc
 
         for path in write_gi_doc(root / "docs"):
+            print(path)
+    if "cycles-figures" in parts:
+        from sharprgb.render.cycles.doc_figures import write_cycles_doc
+
+        for path in write_cycles_doc(root / "docs"):
             print(path)
     if "basis-figures" in parts:
         from sharprgb.basis.doc_figures import write_basis_doc
