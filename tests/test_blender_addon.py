@@ -290,6 +290,10 @@ def test_rec709_file_detected_and_converted(version, extension_zip, palette_dir,
     np.testing.assert_allclose(result["rec709"]["materials"]["cyan"]["base_color"][1:3],
                                cyan[1:], atol=TOLERANCE)
     assert "stores their negative components as 0: cyan" in result["_log"]
+    # gold prefiltered for A has F0 red above 1 in Rec.709, which Cycles clamps: warned
+    assert _swatch(rec709, "gold")[0][0] > 1
+    assert "metal base colors above 1, which Cycles clamps to 1" in result["_log"]
+    assert "Linear Sharp RGB): gold" in result["_log"]
     for state in (result["converted_file"], result["sharp"]):  # in Sharp RGB it fits again
         np.testing.assert_allclose(state["materials"]["cyan"]["base_color"][:3],
                                    _swatch(sharp, "cyan")[0], atol=TOLERANCE)

@@ -30,6 +30,7 @@ from .scene_edits import (
     clamped,
     commit,
     dominant,
+    over_one,
     plan_assign,
     plan_lights,
     plan_materials,
@@ -115,11 +116,18 @@ class _SceneOperator:
 
 
 def _report_done(operator, message: str, edits) -> None:
-    """INFO ``message``, or a WARNING naming the colors Blender clamped."""
+    """INFO ``message``, or a WARNING naming the colors Blender or Cycles will clamp."""
     negative = clamped(edits)
+    bright = over_one(edits)
+    warnings = []
     if negative:
-        operator.report({"WARNING"}, f"{message}; outside the working space's gamut, Blender "
-                        f"stores their negative components as 0: {', '.join(negative)}")
+        warnings.append("outside the working space's gamut, Blender stores their negative "
+                        f"components as 0: {', '.join(negative)}")
+    if bright:
+        warnings.append("metal base colors above 1, which Cycles clamps to 1 (render in a "
+                        f"wider working space, e.g. Linear Sharp RGB): {', '.join(bright)}")
+    if warnings:
+        operator.report({"WARNING"}, f"{message}; " + "; ".join(warnings))
     else:
         operator.report({"INFO"}, message)
 

@@ -19,7 +19,8 @@ from .colors import Converter
 from .palette_file import Palette, PaletteError, PaletteSet, from_text, to_text
 
 __all__ = ["MATERIAL_KEY", "LIGHT_KEY", "PALETTES_KEY", "DOMINANT_KEY", "EditError", "Edit",
-           "commit", "clamped", "stored_palettes", "store_palettes", "principled", "swatch_of",
+           "commit", "clamped", "over_one", "stored_palettes", "store_palettes", "principled",
+           "swatch_of",
            "plan_materials", "plan_assign", "plan_lights", "dominant"]
 
 MATERIAL_KEY = "sharprgb_swatch"
@@ -38,11 +39,12 @@ class Edit:
     ``label`` names a color's owner (material, lamp) for :func:`clamped`.
     """
 
-    def __init__(self, target, attribute: str, value, label: str = ""):
+    def __init__(self, target, attribute: str, value, label: str = "", metal: bool = False):
         self.target = target
         self.attribute = attribute
         self.value = value
         self.label = label
+        self.metal = metal  # a metal's base color (F0), which Cycles clamps to 1
 
     def apply(self) -> None:
         """Write the value."""
@@ -64,6 +66,18 @@ def clamped(edits: list[Edit]) -> list[str]:
     found = []
     for edit in edits:
         if (edit.label and isinstance(edit.value, tuple) and min(edit.value) < 0
+                and edit.label not in found):
+            found.append(edit.label)
+    return found
+
+
+def over_one(edits: list[Edit]) -> list[str]:
+    """Metals whose base color (F0) has a component above 1, which Cycles' Principled BSDF
+    clamps to 1 (measured: gold under A in Linear Rec.709, red 1.079, renders 0.927 of the
+    reference): render them in a wider space (Sharp, ACEScg)."""
+    found = []
+    for edit in edits:
+        if (edit.metal and isinstance(edit.value, tuple) and max(edit.value[:3]) > 1
                 and edit.label not in found):
             found.append(edit.label)
     return found
@@ -126,7 +140,8 @@ def _material_edits(material, swatch: str, palette: Palette, converter: Converte
                         "(or use nodes) before applying the palette")
     entry = palette.swatches[swatch]
     base = converter.color(entry["rgb"])
-    edits = [Edit(node.inputs["Base Color"], "default_value", (*base, 1.0), material.name),
+    edits = [Edit(node.inputs["Base Color"], "default_value", (*base, 1.0), material.name,
+                  metal=entry["kind"] == "metal"),
              Edit(material, "diffuse_color", (*base, 1.0)),
              Edit(material, f"[{MATERIAL_KEY}]", swatch)]
     if entry["kind"] == "metal":
