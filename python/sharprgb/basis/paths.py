@@ -31,6 +31,10 @@ __all__ = [
     "PathSet",
     "sample_paths",
     "path_products",
+    "path_set",
+    "checked_request",
+    "draw_uniform",
+    "material_indices",
 ]
 
 #: The grid products of reflectances are formed on.
@@ -171,6 +175,16 @@ def sample_paths(
     >>> len(paths), int(paths.bounces.max()) <= 4
     (8, True)
     """
+    lights = checked_request(lights, min_bounces, max_bounces, count)
+    rng = np.random.default_rng(seed)
+    light_index, bounces, drawn = draw_uniform(rng, len(lights), len(materials), count,
+                                               min_bounces, max_bounces)
+    return path_set(materials, lights, material_indices(drawn, bounces), light_index, seed)
+
+
+def checked_request(lights: Sequence[Illuminant], min_bounces: int, max_bounces: int,
+                    count: int) -> tuple[Illuminant, ...]:
+    """``lights`` as a tuple, after checking the bounce range, the count and the lights."""
     if not 1 <= min_bounces <= max_bounces <= 8:
         raise SharpRGBError(f"--paths wants bounces within 1-8, not {min_bounces}-{max_bounces}")
     if count < 1:
@@ -178,14 +192,29 @@ def sample_paths(
     lights = tuple(lights)
     if not lights:
         raise SharpRGBError("the path model needs at least one light (the dominant one)")
-    rng = np.random.default_rng(seed)
-    light_index = rng.integers(0, len(lights), size=count)
+    return lights
+
+
+def draw_uniform(rng: np.random.Generator, lights: int, materials: int, count: int,
+                 min_bounces: int, max_bounces: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``count`` uniform draws: light index, bounce count and (count, max_bounces) materials."""
+    light_index = rng.integers(0, lights, size=count)
     bounces = rng.integers(min_bounces, max_bounces + 1, size=count)
-    drawn = rng.integers(0, len(materials), size=(count, max_bounces))
-    indices = np.where(np.arange(max_bounces)[None, :] < bounces[:, None], drawn, -1)
+    drawn = rng.integers(0, materials, size=(count, max_bounces))
+    return light_index, bounces, drawn
+
+
+def material_indices(drawn: np.ndarray, bounces: np.ndarray) -> np.ndarray:
+    """``drawn`` with ``-1`` past each path's last bounce."""
+    return np.where(np.arange(drawn.shape[1])[None, :] < bounces[:, None], drawn, -1)
+
+
+def path_set(materials: MaterialSpectra, lights: tuple[Illuminant, ...], indices: np.ndarray,
+             light_index: np.ndarray, seed: int) -> PathSet:
+    """The :class:`PathSet` of chosen paths: their exact XYZ and the lights' and materials'."""
     products = path_products(materials.reflectance, indices)
     weights = np.array([tristimulus_weights(light, GRID) for light in lights])
-    reference = np.zeros((count, 3))
+    reference = np.zeros((len(indices), 3))
     for i, light_weights in enumerate(weights):
         reference[light_index == i] = products[light_index == i] @ light_weights
     return PathSet(

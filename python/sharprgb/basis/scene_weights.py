@@ -22,8 +22,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sharprgb.basis.paths import GRID, MaterialSpectra, PathSet, path_products
-from sharprgb.colorimetry import tristimulus_weights, white_XYZ
+from sharprgb.basis.paths import (
+    MaterialSpectra,
+    PathSet,
+    checked_request,
+    draw_uniform,
+    material_indices,
+    path_set,
+)
 from sharprgb.errors import SharpRGBError
 from sharprgb.illuminants import Illuminant
 
@@ -182,18 +188,13 @@ def sample_scene_paths(
     ``lights`` is the path model's list (dominant first); a light the scene lacks gets no
     paths.  Raises :class:`SharpRGBError` when the scene gives no path any weight.
     """
-    if not 1 <= min_bounces <= max_bounces <= 8:
-        raise SharpRGBError(f"--paths wants bounces within 1-8, not {min_bounces}-{max_bounces}")
+    lights = checked_request(lights, min_bounces, max_bounces, count)
     if tuple(materials.names) != transport.materials:
         raise SharpRGBError("the scene's transport was measured for other materials")
-    lights = tuple(lights)
     rng = np.random.default_rng(seed)
     candidates = count * OVERSAMPLE
-    light_index = rng.integers(0, len(lights), size=candidates)
-    bounces = rng.integers(min_bounces, max_bounces + 1, size=candidates)
-    drawn = rng.integers(0, len(materials), size=(candidates, max_bounces))
-    position = np.arange(max_bounces)[None, :]
-    indices = np.where(position < bounces[:, None], drawn, -1)
+    light_index, bounces, drawn = draw_uniform(rng, len(lights), len(materials), candidates,
+                                               min_bounces, max_bounces)
     power = np.array([transport.power[transport.lights.index(light.name)]
                       if light.name in transport.lights else 0.0 for light in lights])
     emission = np.array([transport.emission[transport.lights.index(light.name)]
@@ -212,19 +213,5 @@ def sample_scene_paths(
         raise SharpRGBError("the scene's geometry gives no path between its lights, "
                             "materials and camera any weight")
     kept = rng.choice(candidates, size=count, replace=True, p=weight / weight.sum())
-    indices, light_index = indices[kept], light_index[kept]
-    products = path_products(materials.reflectance, indices)
-    weights = np.array([tristimulus_weights(light, GRID) for light in lights])
-    reference = np.zeros((count, 3))
-    for i, light_weights in enumerate(weights):
-        reference[light_index == i] = products[light_index == i] @ light_weights
-    return PathSet(
-        materials=materials,
-        lights=lights,
-        indices=indices,
-        light_index=light_index,
-        reference_XYZ=reference,
-        material_XYZ=materials.reflectance @ weights[0],
-        light_XYZ=np.array([white_XYZ(light) for light in lights]),
-        seed=seed,
-    )
+    return path_set(materials, lights, material_indices(drawn, bounces)[kept],
+                    light_index[kept], seed)
