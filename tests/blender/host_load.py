@@ -5,22 +5,10 @@ display with its views, every input color space name, the looks, and in 5.x whet
 file's config is missing.
 """
 
-import ast
 import json
-import re
 
 import bpy
-
-
-def choices(owner, prop: str) -> list[str]:
-    """The names a dynamic enum accepts now (RNA lists them only in its TypeError)."""
-    try:
-        setattr(owner, prop, "\x01 no such name")
-    except TypeError as error:
-        found = re.search(r"not found in (\(.*\))", str(error))
-        return list(ast.literal_eval(found.group(1))) if found else []
-    raise AssertionError(f"{prop} accepted a bogus name")
-
+from host_common import choices
 
 scene = bpy.context.scene
 displays = choices(scene.display_settings, "display_device")

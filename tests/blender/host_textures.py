@@ -12,6 +12,7 @@ import os
 import sys
 
 import bpy
+from host_common import cycles_pixel_centres, emission_material, ortho_camera, saved_image
 
 TAGS = {"srgb": "sRGB", "data": "Non-Color", "linear": "Linear Rec.709"}
 CODE = (200, 63, 30)  # an orange: not neutral, so Sharp and Rec.709 values differ
@@ -23,32 +24,9 @@ def make(folder: str) -> dict:
     bpy.ops.mesh.primitive_plane_add(size=2.0)
     plane = bpy.context.active_object
     for key, space in TAGS.items():
-        image = bpy.data.images.new(f"tex_{key}", 2, 2, alpha=False)
-        image.pixels = [*(c / 255 for c in CODE), 1.0] * 4
-        image.filepath_raw = os.path.join(folder, f"tex_{key}.png")
-        image.file_format = "PNG"
-        image.save()
-        image = bpy.data.images.load(image.filepath_raw)
-        image.colorspace_settings.name = space
-        material = bpy.data.materials.new(f"mat_{key}")
-        material.use_nodes = True
-        nodes = material.node_tree.nodes
-        nodes.clear()
-        texture = nodes.new("ShaderNodeTexImage")
-        texture.image = image
-        texture.interpolation = "Closest"
-        emission = nodes.new("ShaderNodeEmission")
-        output = nodes.new("ShaderNodeOutputMaterial")
-        material.node_tree.links.new(texture.outputs["Color"], emission.inputs["Color"])
-        material.node_tree.links.new(emission.outputs["Emission"], output.inputs["Surface"])
-        plane.data.materials.append(material)
-    camera_data = bpy.data.cameras.new("camera")
-    camera_data.type = "ORTHO"
-    camera_data.ortho_scale = 1.0
-    camera = bpy.data.objects.new("camera", camera_data)
-    camera.location = (0.0, 0.0, 2.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+        image = saved_image(folder, f"tex_{key}", 2, [*(c / 255 for c in CODE), 1.0] * 4, space)
+        plane.data.materials.append(emission_material(f"mat_{key}", image))
+    ortho_camera(scene, 1.0)
     path = os.path.join(folder, "textures.blend")
     bpy.ops.wm.save_as_mainfile(filepath=path)
     return {"blend": path}
@@ -57,13 +35,7 @@ def make(folder: str) -> dict:
 def render(folder: str, tag: str) -> dict:
     bpy.ops.wm.open_mainfile(filepath=os.path.join(folder, "textures.blend"))
     scene = bpy.context.scene
-    scene.render.engine = "CYCLES"
-    scene.cycles.device = "CPU"
-    scene.cycles.samples = 1
-    scene.cycles.use_denoising = False
-    scene.cycles.filter_width = 0.01
-    scene.render.resolution_x = scene.render.resolution_y = 4
-    scene.render.resolution_percentage = 100
+    cycles_pixel_centres(scene, 4)
     scene.render.image_settings.file_format = "OPEN_EXR"
     scene.render.image_settings.color_depth = "32"
     if scene.world is not None:

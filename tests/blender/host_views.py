@@ -8,25 +8,21 @@ of the AgX and False Color views) to ``FOLDER/<display>__<view>__<look>.png``.  
 files written and any view that could not be set.
 """
 
-import ast
 import json
 import os
-import re
 import sys
 
 import bpy
+from host_common import (
+    choices,
+    cycles_pixel_centres,
+    emission_material,
+    ortho_camera,
+    saved_image,
+)
 
 SIZE = 16
 STRENGTH = 4.0
-
-
-def choices(owner, prop: str) -> list[str]:
-    try:
-        setattr(owner, prop, "\x01 no such name")
-    except TypeError as error:
-        found = re.search(r"not found in (\(.*\))", str(error))
-        return list(ast.literal_eval(found.group(1))) if found else []
-    raise AssertionError(f"{prop} accepted a bogus name")
 
 
 def chart() -> list[float]:
@@ -55,41 +51,12 @@ def chart() -> list[float]:
 def build(folder: str) -> None:
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
-    image = bpy.data.images.new("chart", SIZE, SIZE, alpha=False)
-    image.pixels = chart()
-    image.filepath_raw = os.path.join(folder, "chart.png")
-    image.file_format = "PNG"
-    image.save()
-    image = bpy.data.images.load(image.filepath_raw)
-    image.colorspace_settings.name = "sRGB"
+    image = saved_image(folder, "chart", SIZE, chart(), "sRGB")
     bpy.ops.mesh.primitive_plane_add(size=2.0)
-    material = bpy.data.materials.new("chart")
-    material.use_nodes = True
-    nodes = material.node_tree.nodes
-    nodes.clear()
-    texture = nodes.new("ShaderNodeTexImage")
-    texture.image = image
-    texture.interpolation = "Closest"
-    emission = nodes.new("ShaderNodeEmission")
-    emission.inputs["Strength"].default_value = STRENGTH
-    output = nodes.new("ShaderNodeOutputMaterial")
-    material.node_tree.links.new(texture.outputs["Color"], emission.inputs["Color"])
-    material.node_tree.links.new(emission.outputs["Emission"], output.inputs["Surface"])
-    bpy.context.active_object.data.materials.append(material)
-    camera_data = bpy.data.cameras.new("camera")
-    camera_data.type = "ORTHO"
-    camera_data.ortho_scale = 2.0
-    camera = bpy.data.objects.new("camera", camera_data)
-    camera.location = (0.0, 0.0, 2.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
-    scene.render.engine = "CYCLES"
-    scene.cycles.device = "CPU"
-    scene.cycles.samples = 1
-    scene.cycles.use_denoising = False
-    scene.cycles.filter_width = 0.01
-    scene.render.resolution_x = scene.render.resolution_y = SIZE
-    scene.render.resolution_percentage = 100
+    bpy.context.active_object.data.materials.append(
+        emission_material("chart", image, STRENGTH))
+    ortho_camera(scene, 2.0)
+    cycles_pixel_centres(scene, SIZE)
 
 
 def main(folder: str) -> dict:
