@@ -17,6 +17,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from venvs import VenvError, ensure_venv, installed_version
+
 REPO = Path(__file__).resolve().parents[1]
 VENVS = REPO / ".venv-bpy"
 
@@ -24,41 +26,24 @@ VENVS = REPO / ".venv-bpy"
 VERSIONS = ("4.2.23", "5.0.1")
 
 
+#: What a venv prints when it holds the bpy wheel.
+PROBE = "import importlib.metadata as m; print(m.version('bpy'))"
+
+
 class BlenderError(RuntimeError):
     """A Blender venv could not be made, or a script in it failed."""
 
 
-def _installed_version(python: Path) -> str | None:
-    if not python.exists():
-        return None
-    probe = subprocess.run(
-        [str(python), "-c", "import importlib.metadata as m; print(m.version('bpy'))"],
-        capture_output=True, text=True, timeout=120,
-    )
-    return probe.stdout.strip() if probe.returncode == 0 else None
-
-
 def bpy_python(version: str) -> Path:
     """The interpreter of the venv holding ``bpy==version``, made if missing."""
-    venv = VENVS / version
-    python = venv / "bin" / "python"
-    if _installed_version(python) == version:
-        return python
+    if installed_version(VENVS / version / "bin" / "python", PROBE) == version:
+        return VENVS / version / "bin" / "python"
     if sys.version_info[:2] != (3, 11):
         raise BlenderError(f"the bpy {version} wheels need Python 3.11, not {sys.version}")
-    if not python.exists():
-        made = subprocess.run([sys.executable, "-m", "venv", str(venv)],
-                              capture_output=True, text=True, timeout=300)
-        if made.returncode != 0:
-            raise BlenderError(f"cannot create {venv}: {made.stderr.strip()[-500:]}")
-    environment = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
-    pip = subprocess.run([str(python), "-m", "pip", "install", "--quiet", f"bpy=={version}"],
-                         capture_output=True, text=True, timeout=1800, env=environment)
-    if pip.returncode != 0:
-        raise BlenderError(f"pip could not install bpy=={version}: {pip.stderr.strip()[-800:]}")
-    if _installed_version(python) != version:
-        raise BlenderError(f"{venv} does not import bpy {version}")
-    return python
+    try:
+        return ensure_venv(VENVS / version, [f"bpy=={version}"], PROBE, version, timeout=1800)
+    except VenvError as error:
+        raise BlenderError(str(error)) from None
 
 
 def blender_datafiles(version: str) -> Path:

@@ -11,13 +11,13 @@ and ``ociocheck`` where the wheel ships it (2.3 on; the 2.2 wheels have no comma
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy
 import pytest
+
+from venvs import VenvError, ensure_venv
 
 REPO = Path(__file__).resolve().parents[1]
 VENVS = REPO / ".venv-ocio"
@@ -29,43 +29,20 @@ CONFIGS = [REPO / "ocio" / name for name in ("config.ocio", "config-v2.0.ocio", 
 #: The profile each of :data:`CONFIGS` declares.
 PROFILES = ["2.1", "2.0", "2.1", "2.4", "2.5", "2.1", "2.1", "2.4"]
 
+#: What a venv prints when it imports both numpy and PyOpenColorIO.
+PROBE = "import numpy, PyOpenColorIO; print(PyOpenColorIO.__version__)"
+
 #: Every OpenColorIO release on PyPI with Python wheels, newest patch of each minor.
 VERSIONS = ("2.2.1", "2.3.2", "2.4.2", "2.5.1", "2.6.0")
 
 
-def _installed_version(python: Path) -> str | None:
-    if not python.exists():
-        return None
-    probe = subprocess.run(
-        [str(python), "-c", "import numpy, PyOpenColorIO; print(PyOpenColorIO.__version__)"],
-        capture_output=True, text=True, timeout=60,
-    )
-    return probe.stdout.strip() if probe.returncode == 0 else None
-
-
 def venv_python(version: str) -> Path:
     """The interpreter of the venv holding ``opencolorio==version`` and numpy, made if missing."""
-    venv = VENVS / version
-    python = venv / "bin" / "python"
-    if _installed_version(python) == version:
-        return python
-    if not python.exists():
-        made = subprocess.run([sys.executable, "-m", "venv", str(venv)],
-                              capture_output=True, text=True, timeout=300)
-        if made.returncode != 0:
-            pytest.fail(f"cannot create {venv}: {made.stderr.strip()[-500:]}")
-    environment = {**os.environ, "PIP_DISABLE_PIP_VERSION_CHECK": "1"}
-    pip = subprocess.run(
-        [str(python), "-m", "pip", "install", "--quiet", f"opencolorio=={version}",
-         f"numpy=={numpy.__version__}"],
-        capture_output=True, text=True, timeout=900, env=environment,
-    )
-    if pip.returncode != 0:
-        pytest.fail(f"pip could not install opencolorio=={version}: {pip.stderr.strip()[-800:]}")
-    installed = _installed_version(python)
-    if installed != version:
-        pytest.fail(f"{venv} imports PyOpenColorIO {installed}, not {version}")
-    return python
+    try:
+        return ensure_venv(VENVS / version, [f"opencolorio=={version}",
+                                             f"numpy=={numpy.__version__}"], PROBE, version)
+    except VenvError as error:
+        pytest.fail(str(error))
 
 
 def run_checker(python: Path, paths: list[Path]) -> tuple[int, dict]:
