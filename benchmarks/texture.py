@@ -3,15 +3,19 @@
 Prints ratios measured in this one run:
 
 1. One ``--size``² × ``--bands`` float32 spectral EXR (generated, uncompressed): ``sharprgb``'s
-   whole conversion (SHA-256 of the input, chunked read, product, half EXR written, sidecar)
+   whole conversion (XXH3-128 of the input, chunked read, product, half EXR written, sidecar)
    against a bare numpy product over the same chunks read from the same file (target >= 0.8x),
    and the conversion's peak RSS, measured in a child process (target < 2 GB).
-2. ``--files`` textures of ``--file-size``² × 31 bands: a 2-worker ``LocalCluster`` against
-   the single-process loop (aim >= 1.6x on 2 cores), and the per-file overhead of the loop
-   over the bare read + product.
+2. ``--files`` textures of ``--file-size``² × 31 bands: the per-file overhead of the loop over
+   the bare read + product and over the data path alone (read, product, EXR written), and a
+   2-worker ``LocalCluster`` (single-threaded worker processes, started and warmed once, its
+   start reported apart) against the single-process loop (aim >= 1.6x on 2 cores).
 
-Small sizes by default (a minute on a laptop).  ``--issue-sizes`` runs the issue's: 4096² × 81
-(≈ 5.4 GB on disk) and 200 × 1024² × 31 (≈ 26 GB): needs that much free disk and time.
+Every comparison is interleaved, best of ``--repeats``: the load on a shared machine drifts
+between runs, and the load average is printed beside each part.
+
+Small sizes by default (a few minutes on a laptop).  ``--issue-sizes`` runs the issue's:
+4096² × 81 (≈ 5.4 GB on disk) and 200 × 1024² × 31 (≈ 26 GB): needs that much disk and time.
 
     .venv/bin/python benchmarks/texture.py [--issue-sizes] [--keep DIR]
 """
@@ -19,8 +23,8 @@ Small sizes by default (a minute on a laptop).  ``--issue-sizes`` runs the issue
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -30,35 +34,50 @@ from pathlib import Path
 
 import numpy as np
 import OpenImageIO as oiio
+import xxhash
 
 from sharprgb.illuminants import get_illuminant
 from sharprgb.prefilter import Prefilter
 from sharprgb.spaces import get_space
-from sharprgb.texture import Options, colorchecker_mosaic, open_texture
-from sharprgb.texture.batch import plan_targets, run_dask, run_local
+from sharprgb.texture import Options, Target, colorchecker_mosaic, open_texture, texel_matrix
+from sharprgb.texture.batch import convert_file, plan_targets, run_dask, run_local
+from sharprgb.texture.convert import stream_texture
 from sharprgb.texture.samples import exr_channel_name
 
 CHILD = """
 import json, pathlib, sys, time
+import numpy as np
 from sharprgb.illuminants import get_illuminant
 from sharprgb.spaces import get_space
 from sharprgb.texture import Options, Target, convert_texture, open_texture, texel_matrix
 from sharprgb.texture.convert import stream_texture
+from sharprgb.texture.samples import write_spectral_exr
 source = open_texture(sys.argv[1])
 light, space = get_illuminant("FL2"), get_space("sharp")
 start = time.perf_counter()
 texel_matrix(source, light, space)  # cold: the integration weights (cached afterwards)
+# cold: OpenImageIO's plugins, the hash thread; an 8² file of the same bands, converted once
+small = pathlib.Path(sys.argv[2]).with_name("warm.exr")
+write_spectral_exr(small, np.full((8, 8, source.channels), 0.5), source.wavelengths)
+convert_texture(open_texture(small), [Target(light, space, small.with_name("warm_out.exr"))])
 setup = time.perf_counter() - start
-start = time.perf_counter()
-convert_texture(source, [Target(light, space, pathlib.Path(sys.argv[2]))], Options(force=True))
-seconds = time.perf_counter() - start
+def whole():
+    start = time.perf_counter()
+    target = Target(light, space, pathlib.Path(sys.argv[2]))
+    convert_texture(source, [target], Options(force=True))
+    return time.perf_counter() - start
+def data():
+    start = time.perf_counter()
+    matrix = texel_matrix(source, light, space)
+    stream_texture(source, [(Target(light, space, pathlib.Path(sys.argv[3])), matrix)], Options())
+    return time.perf_counter() - start
+# whole, data, whole: the first big run also pays the allocator's first page faults
+first = whole()
 # VmHWM: this process's own peak (ru_maxrss would include the parent's, kept across exec)
 status = pathlib.Path("/proc/self/status").read_text().split("VmHWM:")[1]
 rss = int(status.split()[0])
-start = time.perf_counter()
-matrix = texel_matrix(source, light, space)
-stream_texture(source, [(Target(light, space, pathlib.Path(sys.argv[3])), matrix)], Options())
-data_path = time.perf_counter() - start
+data_path = data()
+seconds = min(first, whole())
 print(json.dumps({"seconds": seconds, "setup": setup, "rss_kb": rss, "data_path": data_path}))
 """
 
@@ -93,7 +112,12 @@ def bare_read_and_product(path: Path, matrix: np.ndarray, rows: int) -> float:
     return time.perf_counter() - start
 
 
-def one_big_file(folder: Path, size: int, bands: int) -> None:
+def load() -> str:
+    """The 1, 5 and 15 minute load averages (2 cores: above 2, others were running)."""
+    return "load average " + ", ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
+def one_big_file(folder: Path, size: int, bands: int, repeats: int) -> None:
     path = folder / "big.exr"
     write_big_exr(path, size, bands)
     source = open_texture(path)
@@ -101,35 +125,50 @@ def one_big_file(folder: Path, size: int, bands: int) -> None:
     rows = 64
     outputs = [str(folder / "big_FL2_sharp.exr"), str(folder / "big_stream.exr")]
     child = [sys.executable, "-c", CHILD, str(path), *outputs]
-    # interleaved, best of three each: on a shared machine the load drifts between runs
+    # interleaved, best of each: on a shared machine the load drifts between runs
+    print(f"1. ({load()})", flush=True)
     bare_times, runs = [], []
-    for _ in range(3):
+    for _ in range(repeats):
         bare_times.append(bare_read_and_product(path, matrix, rows))
         runs.append(json.loads(subprocess.check_output(child, text=True)))
     bare = min(bare_times)
     ours = min(r["seconds"] for r in runs)
     setup = min(r["setup"] for r in runs)
     data_path = min(r["data_path"] for r in runs)
-    sha = hashlib.sha256()
-    probe = bytes(64 * 2**20)
+    probe = np.random.default_rng(0).bytes(64 * 2**20)  # random: zero pages would flatter it
     started = time.perf_counter()
-    sha.update(probe)
-    sha_speed = len(probe) / (time.perf_counter() - started) / 1e9
+    xxhash.xxh3_128(probe)
+    hash_speed = len(probe) / (time.perf_counter() - started) / 1e9
     rss = max(r["rss_kb"] for r in runs) / 2**20
     gb = path.stat().st_size / 1e9
     print(f"1. one {size}² × {bands}-band float32 EXR ({gb:.2f} GB)")
     print(f"   bare read + numpy product : {bare:7.2f} s  {gb / bare:6.2f} GB/s")
     print(f"   sharprgb texture (all)    : {ours:7.2f} s  {gb / ours:6.2f} GB/s")
-    print(f"   data path only (no SHA-256): {data_path:5.2f} s  {gb / data_path:6.2f} GB/s")
-    print(f"   (matrix build, once per process: {setup:.2f} s, not counted; the SHA-256 of the")
-    print(f"   input runs in a thread beside the read: {sha_speed:.2f} GB/s on this machine)")
+    print(f"   data path only (no hash)  : {data_path:7.2f} s  {gb / data_path:6.2f} GB/s")
+    print(f"   (matrix build, once per process: {setup:.2f} s, not counted; the XXH3-128 of the")
+    print(f"   input runs in a thread beside the read: {hash_speed:.2f} GB/s in memory here)")
     print(
         f"   ratio vs bare : {bare / ours:5.2f}x all, {bare / data_path:5.2f}x data path "
         f"(target >= 0.8x); peak RSS {rss:.2f} GB (< 2)"
     )
+    print(f"   ({load()})")
 
 
-def many_files(folder: Path, count: int, size: int) -> None:
+def data_path_loop(files: list[Path], folder: Path) -> float:
+    """Open, matrix and stream each file (no hash, sidecar or summary): the work itself."""
+    light, space = get_illuminant("FL2"), get_space("sharp")
+    folder.mkdir(exist_ok=True)
+    start = time.perf_counter()
+    for file in files:
+        source = open_texture(file)
+        target = Target(light, space, folder / file.name)
+        stream_texture(source, [(target, texel_matrix(source, light, space))], Options())
+    return time.perf_counter() - start
+
+
+def many_files(folder: Path, count: int, size: int, repeats: int) -> None:
+    from dask.distributed import Client, LocalCluster
+
     wavelengths = np.linspace(400.0, 700.0, 31)
     inputs = folder / "library"
     inputs.mkdir()
@@ -139,43 +178,68 @@ def many_files(folder: Path, count: int, size: int) -> None:
     lights, spaces = [get_illuminant("FL2")], [get_space("sharp")]
     options = Options(force=True)
     matrix = Prefilter.build(wavelengths, "FL2", "sharp").matrix.astype(np.float32)
-    bare = sum(bare_read_and_product(f, matrix, 64) for f in files)
+    loop_plan = plan_targets(files, lights, spaces, folder / "loop")
+    dask_plan = plan_targets(files, lights, spaces, folder / "dask")
+    warm = plan_targets(files[:1], lights, spaces, folder / "warm")
+    print(f"2. {count} textures of {size}² × 31 bands ({load()})", flush=True)
+    run_local(warm, options, False)  # this process: the 31-band matrix, OpenImageIO's plugins
 
-    start = time.perf_counter()
-    run_local(plan_targets(files, lights, spaces, folder / "loop"), options, False)
-    loop = time.perf_counter() - start
-    ready = []
-    start = time.perf_counter()
-    plan = plan_targets(files, lights, spaces, folder / "dask")
-    run_dask(
-        plan,
-        options,
-        workers=2,
-        show_progress=False,
-        on_start=lambda _: ready.append(time.perf_counter()),
-    )
-    total = time.perf_counter() - start
-    startup = ready[0] - start
-    work = total - startup
-    print(f"2. {count} textures of {size}² × 31 bands")
-    print(f"   bare read + product, loop : {bare:7.2f} s")
+    # The cluster is started and warmed once, apart: what a library run pays once, not per file
+    started = time.perf_counter()
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=50)
+    client = Client(cluster)
+    startup = time.perf_counter() - started
+    started = time.perf_counter()
+    client.run(convert_file, *next(iter(warm.items())), options)  # every worker: same as above
+    warm_up = time.perf_counter() - started
+    bare, data, loop, loop_cpu, dask = [], [], [], [], []
+    try:
+        for _ in range(repeats):
+            bare.append(sum(bare_read_and_product(f, matrix, 64) for f in files))
+            data.append(data_path_loop(files, folder / "data"))
+            start, cpu = time.perf_counter(), time.process_time()
+            run_local(loop_plan, options, False)
+            loop.append(time.perf_counter() - start)
+            loop_cpu.append((time.process_time() - cpu) / loop[-1])
+            start = time.perf_counter()
+            run_dask(dask_plan, options, address=cluster.scheduler_address, show_progress=False)
+            dask.append(time.perf_counter() - start)
+    finally:
+        client.close()
+        cluster.close()
+    bare_s, data_s, loop_s, dask_s = min(bare), min(data), min(loop), min(dask)
+    cpu = loop_cpu[loop.index(loop_s)]
+    print(f"   bare read + product, loop : {bare_s:7.2f} s")
+    print(f"   data path (+ EXR written) : {data_s:7.2f} s")
     print(
-        f"   sharprgb, one process     : {loop:7.2f} s  ({(loop - bare) / count * 1e3:.1f} ms "
-        "per-file overhead over bare)"
+        f"   sharprgb, one process     : {loop_s:7.2f} s  (per file: "
+        f"{(loop_s - bare_s) / count * 1e3:.1f} ms over bare, "
+        f"{(loop_s - data_s) / count * 1e3:.1f} ms over the data path; "
+        f"{cpu:.2f} cores busy)"
     )
-    print(f"   sharprgb, LocalCluster ×2 : {total:7.2f} s  (cluster start {startup:.1f} s)")
     print(
-        f"   ratio Dask vs loop : {loop / total:5.2f}x with start-up, {loop / work:5.2f}x "
-        "without (aim >= 1.6x on 2 cores)"
+        f"   sharprgb, LocalCluster ×2 : {dask_s:7.2f} s  (cluster start {startup:.1f} s and "
+        f"warm-up {warm_up:.1f} s, once, not counted)"
     )
+    print(
+        f"   ratio Dask vs loop : {loop_s / dask_s:5.2f}x (aim >= 1.6x on 2 cores); "
+        f"with start-up {loop_s / (dask_s + startup + warm_up):5.2f}x"
+    )
+    # the loop is not single-threaded (OpenEXR compresses the output on its own threads; the
+    # hash thread): with it already keeping that many cores busy, 2 free cores allow at most
+    print(f"   (bound on {os.cpu_count()} free cores: {os.cpu_count() / max(cpu, 1.0):4.2f}x)")
+    print(f"   ({load()})")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=768, help="big file side (default 768)")
     parser.add_argument("--bands", type=int, default=81)
-    parser.add_argument("--files", type=int, default=16)
-    parser.add_argument("--file-size", type=int, default=256)
+    parser.add_argument("--files", type=int, default=32)
+    parser.add_argument("--file-size", type=int, default=512)
+    parser.add_argument("--repeats", type=int, default=3, help="interleaved runs, best kept")
+    parser.add_argument("--only", choices=("big", "many"), help="run one part")
     parser.add_argument("--issue-sizes", action="store_true", help="4096² × 81; 200 × 1024²")
     parser.add_argument("--keep", metavar="DIR", help="generate into DIR and keep it")
     args = parser.parse_args()
@@ -184,8 +248,10 @@ def main() -> None:
     folder = Path(args.keep or tempfile.mkdtemp(prefix="sharprgb-texture-bench-"))
     folder.mkdir(parents=True, exist_ok=True)
     try:
-        one_big_file(folder, args.size, args.bands)
-        many_files(folder, args.files, args.file_size)
+        if args.only in (None, "big"):
+            one_big_file(folder, args.size, args.bands, args.repeats)
+        if args.only in (None, "many"):
+            many_files(folder, args.files, args.file_size, args.repeats)
     finally:
         if not args.keep:
             shutil.rmtree(folder, ignore_errors=True)

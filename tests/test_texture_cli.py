@@ -63,7 +63,8 @@ def test_batch_writes_every_file_light_space_and_resumes(library, tmp_path, caps
         assert {r["status"] for r in csv.DictReader(handle)} == {"skipped"}
     sidecar = out / "cc_A_sharp.json"
     document = json.loads(sidecar.read_text())
-    document["settings"]["input_sha256"] = "0" * 64  # as if the input had changed
+    assert document["settings"]["input_hash"]["algorithm"] == "xxh3_128"
+    document["settings"]["input_hash"]["hexdigest"] = "0" * 32  # as if the input had changed
     sidecar.write_text(json.dumps(document))
     assert main(["texture", *argv, "-q"]) == 0
     with open(out / "texture-summary.csv", newline="") as handle:

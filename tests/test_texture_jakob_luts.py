@@ -21,10 +21,16 @@ from colour.recovery.jakob2019 import SPECTRAL_SHAPE_JAKOB2019, handle_spectral_
 from sharprgb.cli import main
 from sharprgb.illuminants import get_illuminant
 from sharprgb.spaces import get_space
-from sharprgb.texture.jakob2019 import jakob2019_coefficients, jakob2019_prefilter
+from sharprgb.texture.jakob2019 import (
+    jakob2019_coefficients,
+    jakob2019_prefilter,
+    jakob2019_reflectances,
+)
 from sharprgb.texture.jakob_luts import (
     DEFAULT_ILLUMINANTS,
     LUT_INPUTS,
+    REACHED_DELTA_E76,
+    LutInput,
     build_texture_luts,
     clf_text,
 )
@@ -46,6 +52,10 @@ def _evaluate(path: Path, texels: np.ndarray) -> np.ndarray:
     values = np.ascontiguousarray(texels, dtype=np.float32)
     cpu.applyRGB(values)
     return values.astype(np.float64)
+
+
+def _input(row: dict) -> LutInput:
+    return next(i for i in LUT_INPUTS.values() if i.name == row["input"])
 
 
 def _array(path: Path) -> tuple[int, np.ndarray]:
@@ -75,7 +85,7 @@ def test_committed_nodes_regenerate(manifest: dict) -> None:
         index = rng.choice(size**3, 40, replace=False)
         ijk = np.stack(np.unravel_index(index, (size,) * 3), -1) / (size - 1)  # blue fastest
         linear = colour.cctf_decoding(ijk, "sRGB")
-        fresh = jakob2019_prefilter(linear, row["illuminant"])
+        fresh = jakob2019_prefilter(linear, row["illuminant"], _input(row).rgb_space)
         np.testing.assert_allclose(table[index], fresh, atol=2e-6, rtol=1e-6)
 
 
@@ -106,11 +116,16 @@ def test_clf_equals_the_direct_jakob_path(manifest: dict, illuminant: str) -> No
         row = next(r for r in manifest["files"]
                    if r["illuminant"] == illuminant and r["input"] == lut_input.name)
         texels = colour.cctf_encoding(linear, "sRGB") if lut_input.encoded else linear
+        if lut_input.rgb_space == "acescg":  # the same colors, by colour's own conversion
+            texels = colour.RGB_to_RGB(linear, "sRGB", "ACEScg",
+                                       chromatic_adaptation_transform="Bradford")
         got = sharp.to_XYZ(_evaluate(FOLDER / row["file"], texels))
         delta_E = colour.delta_E(colour.XYZ_to_Lab(got, D65), colour.XYZ_to_Lab(expected, D65),
                                  method="CIE 2000")
         # colour's optimiser stops at ΔE76 0.023; the LUT's stated worst sits on top of that
-        assert delta_E.max() < row["lut_vs_direct"]["delta_E2000"]["max"] + 0.05, delta_E
+        # (in-gamut colors: for ACEScg, the error stated for its in-gamut texels)
+        stated = row.get("lut_vs_direct_reached", row["lut_vs_direct"])
+        assert delta_E.max() < stated["delta_E2000"]["max"] + 0.05, delta_E
 
 
 def test_solver_reaches_the_color_through_colours_model() -> None:
@@ -137,7 +152,7 @@ def test_every_file_is_pure_clf_v3() -> None:
         assert root.get("compCLFversion") == "3"
         operators = [c.tag for c in root if c.tag not in ("Description", "Info",
                                                           "InputDescriptor", "OutputDescriptor")]
-        linear = path.name.startswith("lin_rec709")
+        linear = not path.name.startswith("srgb_texture")
         assert operators == (["Exponent", "LUT3D"] if linear else ["LUT3D"]), operators
         assert root.find("LUT3D").get("interpolation") == "tetrahedral"
         if linear:
@@ -154,8 +169,7 @@ def test_grey_in_grey_out(manifest: dict) -> None:
     levels = np.linspace(0.0, 1.0, 21)[:, None] * np.ones(3)
     for row in manifest["files"]:
         out = _evaluate(FOLDER / row["file"], levels)
-        linear = levels if row["input"].startswith("Linear") else colour.cctf_decoding(
-            levels, "sRGB")
+        linear = levels if not _input(row).encoded else colour.cctf_decoding(levels, "sRGB")
         # measured ≤ 6.7e-5 off neutral: sRGB's D65 (0.3127, 0.3290) vs colour's D65 spectrum
         assert np.abs(out - out.mean(axis=1, keepdims=True)).max() < 2e-4, row["file"]
         np.testing.assert_allclose(out, linear, atol=1e-3)
@@ -184,9 +198,21 @@ def test_build_writes_nothing_for_a_bad_illuminant(tmp_path: Path, capsys) -> No
 def test_small_build_without_measurement(tmp_path: Path) -> None:
     paths = build_texture_luts(tmp_path, ["FL11"], size=3, cache=False, measure=False)
     assert sorted(p.name for p in paths) == [
-        "README.md", "lin_rec709_jakob2019_fl11.clf", "manifest.json",
-        "srgb_texture_jakob2019_fl11.clf"]
+        "README.md", "acescg_jakob2019_fl11.clf", "lin_rec709_jakob2019_fl11.clf",
+        "manifest.json", "srgb_texture_jakob2019_fl11.clf"]
     assert not list(tmp_path.glob(".*"))  # no temporary file left behind
+
+
+def test_a_failed_check_replaces_nothing(tmp_path: Path, monkeypatch) -> None:
+    import sharprgb.texture.jakob_luts as jakob_luts
+    from sharprgb.errors import SharpRGBError
+
+    (tmp_path / "manifest.json").write_text("{}")
+    monkeypatch.setattr(jakob_luts, "FILE_TOLERANCE", -1.0)  # every file fails its read-back
+    with pytest.raises(SharpRGBError, match="nothing was replaced"):
+        build_texture_luts(tmp_path, ["A"], size=2, cache=False, measure=False)
+    assert [p.name for p in tmp_path.iterdir()] == ["manifest.json"]
+    assert (tmp_path / "manifest.json").read_text() == "{}"
 
 
 def test_docs_table_is_the_readme_table() -> None:
@@ -195,3 +221,45 @@ def test_docs_table_is_the_readme_table() -> None:
     rows = [line for line in (FOLDER / "README.md").read_text().splitlines()
             if line.startswith("| `")]
     assert rows and all(row in docs for row in rows)
+
+
+def test_acescg_in_gamut_is_the_srgb_solve_out_of_gamut_a_stated_best_fit() -> None:
+    """ACEScg texels of sRGB colors solve as those colors; beyond the reflectance gamut (AP1's
+    primaries) the solver keeps a finite best fit whose miss is what colour's model gives."""
+    srgb = np.random.default_rng(4).uniform(0.05, 0.95, (4, 3))
+    acescg = colour.RGB_to_RGB(srgb, "sRGB", "ACEScg", chromatic_adaptation_transform="Bradford")
+    from_srgb, _ = jakob2019_coefficients(srgb, "srgb")
+    from_acescg, delta_E = jakob2019_coefficients(acescg, "acescg")
+    assert delta_E.max() < 1e-6
+    # the same spectra (colour's and sharprgb's ACEScg white differ by 5e-5 in XYZ)
+    wavelengths = np.arange(360.0, 831.0)
+    np.testing.assert_allclose(jakob2019_reflectances(from_acescg, wavelengths),
+                               jakob2019_reflectances(from_srgb, wavelengths), atol=5e-4)
+
+    primaries = np.eye(3)  # ACEScg red, green, blue: no reflectance has these colors
+    coefficients, delta_E = jakob2019_coefficients(primaries, "acescg")
+    assert np.isfinite(coefficients).all() and (delta_E > REACHED_DELTA_E76).all()
+    cmfs, d65 = handle_spectral_arguments(None, None, shape_default=SPECTRAL_SHAPE_JAKOB2019)
+    white_xy = colour.XYZ_to_xy(colour.sd_to_XYZ(d65, cmfs, method="Integration"))
+    target = colour.RGB_to_XYZ(primaries, "ACEScg", illuminant=white_xy,
+                               chromatic_adaptation_transform="Bradford")
+    for c, XYZ, stated in zip(coefficients, target, delta_E, strict=True):
+        sd = colour.recovery.sd_Jakob2019(c, SPECTRAL_SHAPE_JAKOB2019)
+        fitted = colour.sd_to_XYZ(sd, cmfs, d65, method="Integration") / 100
+        lab, target_lab = colour.XYZ_to_Lab(fitted, white_xy), colour.XYZ_to_Lab(XYZ, white_xy)
+        miss = np.linalg.norm(lab - target_lab)
+        assert abs(miss - stated) < 0.05 * stated, (miss, stated)
+
+
+def test_manifest_states_the_fit_per_input(manifest: dict) -> None:
+    fits = {fit["input"]: fit for fit in manifest["fit"]}
+    assert set(fits) == {i.name for i in LUT_INPUTS.values()}
+    for lut_input in LUT_INPUTS.values():
+        fit = fits[lut_input.name]
+        if lut_input.rgb_space == "srgb":  # every 0-1 sRGB color is a reflectance's
+            assert fit["out_of_gamut_share"] == 0 and fit["fit_delta_E76_out_of_gamut"] is None
+        else:
+            assert 0 < fit["out_of_gamut_share"] < 1
+            assert fit["fit_delta_E76_out_of_gamut"]["max"] > REACHED_DELTA_E76
+    readme = (FOLDER / "README.md").read_text()
+    assert all(f"| {name} |" in readme for name in fits)

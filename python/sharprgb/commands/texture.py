@@ -25,7 +25,7 @@ byte order, reflectance scale factor), and RGB textures (sRGB - Texture, Linear 
 ACEScg; upsampled by Mallett & Yuksel 2019 as one 3x3 matrix).  Files, folders and globs.
 
 One OpenEXR per (file, illuminant, space) with the space's chromaticities and a JSON sidecar
-(input SHA-256, illuminant, space, method, version).  With --out-dir a run is resumable:
+(input XXH3-128 hash, illuminant, space, method, version).  With --out-dir a run is resumable:
 outputs whose sidecar matches are skipped; texture-summary.csv lists every file's outcome.
 """
 

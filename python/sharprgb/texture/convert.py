@@ -24,7 +24,8 @@ from sharprgb.spaces import ColorSpace
 from sharprgb.texture.cube import TextureSource, rows_per_chunk
 from sharprgb.texture.matrix import TexelMatrix, texel_matrix
 from sharprgb.texture.provenance import (
-    input_sha256,
+    input_bytes,
+    input_hash,
     sidecar_matches,
     sidecar_path,
     target_settings,
@@ -44,9 +45,13 @@ __all__ = [
 
 #: File endings read as spectral cubes (``.exr`` may also be an RGB texture).
 SPECTRAL_SUFFIXES = (".exr", ".hdr")
-#: Bytes a conversion holds whatever the chunk: the SHA-256 thread's 8 MiB block, OpenEXR's
+#: Bytes a conversion holds whatever the chunk: the hash's 8 MiB mapped window, OpenEXR's
 #: decoder and encoder buffers (measured 45 MiB, rounded up).
 TEXTURE_FIXED_BYTES = 64 * 2**20
+#: Inputs up to this size are hashed before the texels stream rather than in a thread beside
+#: them: hashing one block takes about a millisecond, starting and joining a thread several
+#: (measured on 64² files, where it was most of the per-file overhead).
+INLINE_HASH_BYTES = 8 * 2**20
 #: File endings read as RGB textures.
 RGB_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff", ".tx")
 
@@ -139,21 +144,24 @@ def convert_texture(
     resuming = not options.force and any(sidecar_path(t.path).is_file() for t in targets)
     pending, rows = list(zip(targets, matrices, strict=True)), []
     hashing = None
-    if resuming:  # the hash decides what to skip: needed first
-        sha256 = input_sha256(source)
+    # resuming: the hash decides what to skip, needed first; a small file: no thread is cheaper
+    inline = resuming or input_bytes(source) <= INLINE_HASH_BYTES
+    if inline:
+        content_hash = input_hash(source)
+    if resuming:
         pending = []
         for target, matrix in zip(targets, matrices, strict=True):
-            settings = target_settings(source, sha256, matrix, *settings_of, *encoding)
+            settings = target_settings(source, content_hash, matrix, *settings_of, *encoding)
             if sidecar_matches(target.path, settings):
                 rows.append(_row(source, target, "skipped", 0.0))
             else:
                 pending.append((target, matrix))
         if not pending:
             return rows
-    else:  # nothing to compare with: hash in a thread while the texels stream
+    elif not inline:  # nothing to compare with: hash in a thread while the texels stream
         hashing = ThreadPoolExecutor(max_workers=1)
         stop = threading.Event()
-        sha256_future = hashing.submit(input_sha256, source, stop)
+        hash_future = hashing.submit(input_hash, source, stop)
     try:
         stream_texture(source, pending, options)
     except BaseException:
@@ -164,10 +172,10 @@ def convert_texture(
         if hashing is not None:
             hashing.shutdown(wait=True)
     if hashing is not None:
-        sha256 = sha256_future.result()
+        content_hash = hash_future.result()
     seconds = time.perf_counter() - started
     for target, matrix in pending:
-        settings = target_settings(source, sha256, matrix, *settings_of, *encoding)
+        settings = target_settings(source, content_hash, matrix, *settings_of, *encoding)
         write_sidecar(target.path, source, matrix, settings)
         rows.append(_row(source, target, "written", seconds))
     order = {str(t.path): i for i, t in enumerate(targets)}

@@ -78,14 +78,17 @@ def _newton(c: np.ndarray, target: np.ndarray, iterations: int) -> np.ndarray:
             shifted[:, k] += h
             jacobian[:, :, k] = (_model_lab(shifted) - la) / h[:, None]
         normal = np.einsum("nik,nil->nkl", jacobian, jacobian)
-        damping = 1e-9 * np.trace(normal, axis1=1, axis2=2)[:, None, None] * np.eye(3)
+        trace = np.trace(normal, axis1=1, axis2=2)
+        # a color outside the reflectance gamut drives the sigmoid to a step, whose Jacobian
+        # underflows to 0: damp it by 1 so that texel simply stays (its best fit so far)
+        damping = 1e-9 * np.where(trace > 0, trace, 1e9)[:, None, None] * np.eye(3)
         gradient = np.einsum("nik,ni->nk", jacobian, la - ta)
         step = -np.linalg.solve(normal + damping, gradient[..., None])[..., 0]
         scale = np.ones(active.size)
         for _ in range(12):  # halve the step where it does not lower the error
             trial = ca + step * scale[:, None]
             trial_error = np.linalg.norm(_model_lab(trial) - ta, axis=-1)
-            worse = trial_error > ea
+            worse = ~(trial_error <= ea)  # NaN (an overflowing trial) counts as worse
             if not worse.any():
                 break
             scale[worse] *= 0.5

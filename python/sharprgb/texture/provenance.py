@@ -2,16 +2,23 @@
 
 A sidecar's ``settings`` (input hash, illuminant spectrum, space, white, CAT, observer, output
 encoding, version) decide whether a later run may skip the texture: same settings, same file.
+The input hash is XXH3-128 (:data:`INPUT_HASH`), a non-cryptographic hash that runs at memory
+speed, because it only has to notice a changed file: SHA-256 in software (0.17-0.28 GB/s on a
+CPU without SHA extensions) was slower than reading and prefiltering the texels.  A sidecar of
+an older version (``input_sha256``) simply does not match, so its output is written again.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import mmap
+import os
 import threading
 from pathlib import Path
 
 import numpy as np
+import xxhash
 
 from sharprgb import __version__
 from sharprgb.colorimetry import white_XYZ
@@ -19,9 +26,19 @@ from sharprgb.io_utils import atomic_write
 from sharprgb.texture.cube import TextureSource
 from sharprgb.texture.matrix import TexelMatrix
 
-__all__ = ["sidecar_path", "input_sha256", "target_settings", "sidecar_matches", "write_sidecar"]
+__all__ = [
+    "INPUT_HASH",
+    "sidecar_path",
+    "input_bytes",
+    "input_hash",
+    "target_settings",
+    "sidecar_matches",
+    "write_sidecar",
+]
 
-_BLOCK = 8 * 2**20
+#: The content hash of a texture's input file(s), recorded with its name in the sidecar.
+INPUT_HASH = "xxh3_128"
+_BLOCK = 8 * 2**20  # a multiple of mmap.ALLOCATIONGRANULARITY
 
 
 def sidecar_path(output: str | Path) -> Path:
@@ -34,25 +51,47 @@ def _input_files(source: TextureSource) -> list[Path]:
     return [Path(source.path)] + ([Path(data)] if data else [])
 
 
-def input_sha256(source: TextureSource, stop: threading.Event | None = None) -> str | None:
-    """SHA-256 of the texture's file(s) (for ENVI, the header then the raw data).
+def input_bytes(source: TextureSource) -> int:
+    """Bytes :func:`input_hash` reads: the texture's file(s)."""
+    return sum(path.stat().st_size for path in _input_files(source))
 
+
+def input_hash(source: TextureSource, stop: threading.Event | None = None) -> dict | None:
+    """The :data:`INPUT_HASH` of the texture's file(s) (for ENVI, the header then the raw data).
+
+    Returns ``{"algorithm": "xxh3_128", "hexdigest": ...}``, the sidecar's ``input_hash``.
     ``stop`` set from another thread abandons the hash (then ``None`` is returned): a failed
     conversion does not wait for the hash of a file it will not write.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> path = Path(tempfile.mkdtemp()) / "t.exr"
+    >>> _ = path.write_bytes(b"")
+    >>> input_hash(TextureSource(path, "openexr", "reflective", 1, 1, np.arange(31.0)))
+    {'algorithm': 'xxh3_128', 'hexdigest': '99aa06d3014798d86001c324468d497f'}
     """
-    digest = hashlib.sha256()
+    digest = xxhash.xxh3_128()
     for path in _input_files(source):
         with open(path, "rb") as handle:
-            while block := handle.read(_BLOCK):
+            size = os.fstat(handle.fileno()).st_size
+            # mapped, not read: hashing the page cache in place is twice as fast as copying
+            # it out (4.7 against 2.3 GB/s measured; the ENVI reader maps its data too), one
+            # window at a time, so that the mapped pages never count as more than a window
+            # of this process's memory
+            for offset in range(0, size, _BLOCK):
                 if stop is not None and stop.is_set():
                     return None
-                digest.update(block)
-    return digest.hexdigest()
+                length = min(_BLOCK, size - offset)
+                with mmap.mmap(handle.fileno(), length, access=mmap.ACCESS_READ,
+                               offset=offset) as window:
+                    digest.update(window)
+    return {"algorithm": INPUT_HASH, "hexdigest": digest.hexdigest()}
 
 
 def target_settings(
     source: TextureSource,
-    sha256: str,
+    content_hash: dict,
     matrix: TexelMatrix,
     display_white: str,
     cat: str,
@@ -60,11 +99,14 @@ def target_settings(
     pixel_type: str,
     tiled: bool,
 ) -> dict:
-    """Everything that changes the output's texels or encoding, JSON-ready."""
+    """Everything that changes the output's texels or encoding, JSON-ready.
+
+    ``content_hash`` is :func:`input_hash`'s record of the input.
+    """
     illuminant = matrix.illuminant
     spectrum = np.ascontiguousarray(np.c_[illuminant.wavelengths, illuminant.power], np.float64)
     return {
-        "input_sha256": sha256,
+        "input_hash": dict(content_hash),
         "layer": source.kind,
         "rgb_space": source.rgb_space,
         "illuminant": illuminant.name,
@@ -103,7 +145,7 @@ def write_sidecar(
         "settings": settings,
         "input": {
             "path": str(source.path),
-            "sha256": settings["input_sha256"],
+            "hash": settings["input_hash"],
             "format": source.format,
             "kind": source.kind,
             "size": [source.width, source.height],
