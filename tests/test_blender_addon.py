@@ -22,7 +22,7 @@ from bpy_venvs import VERSIONS, blender_datafiles, bpy_python, run_blender
 from sharprgb.commands.blender import ADDON_DIR, default_config, package_extension
 from sharprgb.ocio.locate import repository_config
 from sharprgb.palette import compute_palette, gather_materials
-from sharprgb.palette.tabular import write_json
+from sharprgb.palette.tabular import palette_document, write_json
 from sharprgb.prefilter import light_colors
 from sharprgb.spaces import get_space
 
@@ -406,3 +406,81 @@ def test_light_groups_render_each_lamp_with_its_own_prefiltered_materials(
     one = _swatch(palettes["A"], "red")[0] * sum(
         _layer_pixels(out / f"white-{i}.exr")[:, 1:7] for i in ILLUMINANTS)
     assert np.abs(one - composite).max() > 1e-3
+
+
+# --- metals as a Physical Conductor (issue 15, colored specular) ------------------------------
+
+def test_palette_carries_a_conductor_fit_that_follows_the_prefiltered_fresnel(palettes):
+    """The palette's n, k for gold against the metal's spectral Fresnel curve prefiltered per
+    angle, computed here independently (Prefilter.apply of Metal.reflectance at each angle)."""
+    from sharprgb.metals import fresnel_conductor, get_metal
+    from sharprgb.prefilter import Prefilter
+
+    palette = palettes["A"]
+    index = palette.names.index("gold")
+    ior, extinction = palette.conductor_ior[index], palette.conductor_extinction[index]
+    material = palette.materials.materials[index]
+    prefilter = Prefilter.build(material.wavelengths, "A", "sharp", palette.display_white,
+                                palette.cat, palette.observer)
+    cos = np.linspace(0.0, 1.0, 31)
+    target = prefilter.apply(get_metal("gold").reflectance(material.wavelengths, cos))
+    curve = fresnel_conductor(ior, extinction, cos[:, None])
+    weights = cos[:, None]
+    rms = np.sqrt(np.sum(weights * (curve - target) ** 2, axis=0) / np.sum(weights))
+    # Measured 3e-4-5e-4 per channel in Sharp under A; Schlick on F0 is 1.3e-3-8e-3.
+    assert rms.max() < 2e-3
+    np.testing.assert_allclose(curve[-1], palette.rgb[index], atol=3e-3)
+    assert np.all(np.isnan(palette.conductor_ior[palette.names.index("red")]))
+    reader = _plain_module("palette_file")
+    document = json.loads(json.dumps(palette_document(palette)))
+    swatch = reader.Palette(document, "A.json").swatches["gold"]
+    np.testing.assert_array_equal(swatch["conductor"]["ior"], ior)
+    np.testing.assert_array_equal(swatch["conductor"]["extinction"], extinction)
+    assert reader.Palette(document, "A.json").swatches["red"]["conductor"] is None
+    gold = next(m for m in document["materials"] if m["name"] == "gold")
+    for value, message in (({"ior": [1, 1]}, "conductor.ior: must be three finite numbers"),
+                           ({"ior": [1, 1, 1], "extinction": [1, -1, 1]},
+                            "conductor.extinction: must be three numbers of at least 0"),
+                           ({"ior": [0, 1, 1], "extinction": [1, 1, 1]},
+                            "conductor.ior: must be three positive numbers")):
+        gold["conductor"] = value
+        with pytest.raises(reader.PaletteError, match=message.replace("[", r"\[")):
+            reader.Palette(document, "A.json")
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_physical_conductor_built_switched_and_undone(version, extension_zip, palette_dir,
+                                                      palettes, tmp_path):
+    result = _blender(version, "addon_conductor.py", extension_zip, palette_dir,
+                      tmp_path=tmp_path)
+    steps, states = result["steps"], result["states"]
+    for name in ("load", "apply_physical", "switch_FL2", "apply_f82"):
+        assert steps[name]["error"] is None, steps
+    assert "SCHLICK" in steps["bad_model"]["error"] and states["after bad"] == states["f82 A"]
+    for label in ("physical A", "physical FL2", "f82 A"):  # Principled kept in every case
+        illuminant = "FL2" if "FL2" in label else "A"
+        F0, tint = _swatch(palettes[illuminant], "gold")
+        principled = states[label]["principled"]
+        np.testing.assert_allclose(principled["base_color"][:3], F0, atol=TOLERANCE)
+        np.testing.assert_allclose(principled["specular_tint"][:3], tint, atol=TOLERANCE)
+    f82 = states["f82 A"]
+    assert f82["surface_from"] == "ShaderNodeBsdfPrincipled" and f82["scene_model"] == "F82"
+    if not result["has_metallic_node"]:  # 4.2: no Metallic BSDF, metals stay F82
+        assert int(version.split(".")[0]) == 4 and int(version.split(".")[1]) < 3
+        for label in ("physical A", "physical FL2"):
+            assert states[label]["conductor"] is None
+            assert states[label]["surface_from"] == "ShaderNodeBsdfPrincipled"
+        return
+    for label, illuminant in (("physical A", "A"), ("physical FL2", "FL2")):
+        state = states[label]
+        palette = palettes[illuminant]
+        index = palette.names.index("gold")
+        assert state["surface_from"] == "ShaderNodeBsdfMetallic"
+        assert state["scene_model"] == "PHYSICAL_CONDUCTOR"  # the switch kept the model
+        conductor = state["conductor"]
+        assert conductor["fresnel_type"] == "PHYSICAL_CONDUCTOR"
+        np.testing.assert_allclose(conductor["ior"], palette.conductor_ior[index], rtol=1e-6)
+        np.testing.assert_allclose(conductor["extinction"], palette.conductor_extinction[index],
+                                   rtol=1e-6)
+        assert conductor["roughness"] == pytest.approx(0.25)  # taken from the Principled BSDF
+    assert states["physical A"]["conductor"] != states["physical FL2"]["conductor"]

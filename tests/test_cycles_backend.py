@@ -184,6 +184,10 @@ def test_blender_42_renders_in_sharp_only(coarse_scene, tmp_path):
         assert lit.sum() > 50
         # Float32 colors and EXR: relative 1e-3.
         np.testing.assert_allclose(image[lit], expected[lit], rtol=1e-3, atol=1e-5)
+        # No Metallic BSDF before 4.3: the Physical Conductor is refused in one line.
+        assert not backend.has_conductor_node()
+        with pytest.raises(SharpRGBError, match="has no Metallic BSDF"):
+            backend.render(tables, (0,), "PHYSICAL_CONDUCTOR")
     finally:
         backend.close()
 
@@ -228,3 +232,57 @@ def test_interreflections_agree_with_mitsuba_within_its_noise(coarse_scene, tmp_
         row = _row(result, lighting, "prefiltered", dominant, "sharp")
         # Noise-limited at this size: the median error is the reference's own noise.
         assert row["de94_p50"] < GI_NOISE_FACTOR * noise["de94_p50"], (row, noise)
+
+
+def test_palette_conductor_fit_without_scale_follows_the_prefiltered_curve(coarse_scene):
+    """The Physical Conductor's n, k (no scale: Cycles takes none) against the tabulated
+    prefiltered Fresnel curve, recomputed here with the conductor Fresnel formula."""
+    from sharprgb.metals import fresnel_conductor
+
+    dominant = next(light.illuminant for light in coarse_scene.lights
+                    if light.illuminant.name == "A")
+    palette_file = _addon_module("palette_file")
+    for space, worst in (("sharp", 2e-3), ("srgb", None)):
+        tables = rgb_tables(coarse_scene, space, "prefiltered", dominant)
+        fits = {}
+        document = palette_document(coarse_scene, tables, conductor=True, fits=fits)
+        gold = int(np.flatnonzero(tables.specular_kind == SPECULAR_CONDUCTOR)[0])
+        name = coarse_scene.surfaces[gold].material
+        swatch = palette_file.Palette(document, "test").swatches[name]
+        cos = tables.fresnel_cos
+        curve = fresnel_conductor(np.array(swatch["conductor"]["ior"]),
+                                  np.array(swatch["conductor"]["extinction"]), cos[:, None])
+        target = tables.fresnel[gold]
+        rms = np.sqrt(np.sum(cos[:, None] * (curve - target) ** 2, axis=0) / np.sum(cos))
+        np.testing.assert_allclose(fits[name].scale, 1.0)
+        if worst is not None:
+            # Measured 5e-4 in Sharp under A; Schlick on F0 is 1.3e-3-8e-3.
+            assert rms.max() < worst
+        else:
+            # sRGB under A: gold's red F0 is 1.08, and a Fresnel curve never exceeds 1.
+            assert target[-1, 0] > 1.0 and curve.max() <= 1.0 and rms[0] > 0.03
+            assert rms[1:].max() < 2e-3
+    assert "conductor" not in palette_document(coarse_scene, tables)["materials"][0]
+
+
+def test_physical_conductor_beats_f82_on_gold(coarse_scene):
+    """Cycles 5.0's Physical Conductor with the fitted n, k against the add-on's F82 metal:
+    gold pixels against pyrender's exact reference, Sharp, both single lamps."""
+    from sharprgb.render.specular_study import cycles_renderer, gold_study
+
+    make_bpy_venv("5.0.1")
+    with pytest.raises(SharpRGBError, match="metal model"):
+        CyclesSettings(metal_model="SCHLICK")
+    renderer = cycles_renderer(RESOLUTION, SPP, "5.0.1")
+    try:
+        study = gold_study(coarse_scene, [renderer], spaces=["sharp"])
+    finally:
+        renderer.backend.close()
+    entry = study["renderers"][0]
+    assert entry["gold_pixels"] > 100 and len(entry["cells"]) == 2
+    noise = max(n["de94_p50"] for n in entry["noise_floor"])
+    for cell in entry["cells"]:
+        # Measured at 64², 32 spp: p50 0.52 → 0.07 (A) and 0.57 → 0.14 (FL2); noise p50 ~0.
+        assert cell["after"]["de94_p50"] < 0.5 * cell["before"]["de94_p50"]
+        assert cell["after"]["de94_p50"] < 0.25 + noise
+        assert max(cell["fit"]["rms"]) < 2e-3

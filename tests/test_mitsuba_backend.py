@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 import trimesh
 
+from sharprgb.conductor_fit import fit_conductor
 from sharprgb.errors import SharpRGBError
 from sharprgb.illuminants import get_illuminant
 from sharprgb.metals import fresnel_conductor
 from sharprgb.render.backends import PyrenderBackend
 from sharprgb.render.geometry import _neighbourhood_uniform
 from sharprgb.render.mitsuba.backend import MitsubaBackend, MitsubaSettings
-from sharprgb.render.mitsuba.conductor_fit import fit_conductor
 from sharprgb.render.mitsuba.llvm import BackendUnavailableError, find_libllvm
 from sharprgb.render.scene import (
     Camera,
@@ -70,7 +70,7 @@ def direct_run():
 def test_direct_light_agrees_with_pyrender_per_surface(direct_run):
     scene, backend, _, frame, references, pyrender = direct_run
     ours = [backend._reference(0, 0), backend._reference(1, 0)]
-    assert np.array_equal(backend._pixel_surfaces(backend._rgb_scenes[0]), frame.surface)
+    assert np.array_equal(backend._pixel_surfaces(backend._rgb_scene("fit", 0)), frame.surface)
     interior = _interior(frame.surface, frame.width, frame.height)
     lit = [_interior(pyrender.view.direct[:, light] > 0, frame.width, frame.height)
            for light in (0, 1)]
@@ -236,3 +236,60 @@ def test_cli_refuses_area_lights_on_pyrender(tmp_path):
     lines = completed.stderr.strip().splitlines()
     assert len(lines) == 1 and "ward2002-area.toml" in lines[0] and "mitsuba" in lines[0]
     assert not (tmp_path / "out" / "results.json").exists()
+
+
+def test_schlick_conductor_plugin_is_schlicks_curve_on_f0():
+    """The RGB "before" metal: a delta reflection weighted by F0 + (1 - F0)(1 - cos θ)^5,
+    computed here in numpy; values outside [0, 1] pass (white-balanced colors need it)."""
+    from sharprgb.render.mitsuba.llvm import import_mitsuba
+    from sharprgb.render.mitsuba.scene_dict import constant_texel
+    from sharprgb.render.mitsuba.schlick_bsdf import PLUGIN, register_schlick_conductor
+
+    mi = import_mitsuba()
+    mi.set_variant("llvm_ad_rgb")
+    register_schlick_conductor(mi)
+    F0 = np.array([1.07, 0.75, -0.02])
+    bsdf = mi.load_dict({"type": PLUGIN, "f0": {
+        "type": "bitmap", "bitmap": mi.Bitmap(constant_texel(F0)), "raw": True,
+        "filter_type": "nearest"}})
+    cos = np.linspace(0.02, 1.0, 25)
+    sin = np.sqrt(1 - cos**2)
+    si = mi.SurfaceInteraction3f()
+    si.wi = mi.Vector3f(sin, 0 * cos, cos)
+    si.uv = mi.Point2f(0.5, 0.5)
+    context = mi.BSDFContext()
+    sample, weight = bsdf.sample(context, si, mi.Float(0.5 + 0 * cos), mi.Point2f(0.5, 0.5))
+    # float32 throughout: 1e-6 of values near 1.
+    # Dr.Jit arrays convert channel-first: (3, angles).
+    np.testing.assert_allclose(np.array(weight).T, schlick(F0, cos), atol=1e-6)
+    np.testing.assert_allclose(np.array(sample.wo).T, np.stack([-sin, 0 * cos, cos], -1),
+                               atol=1e-6)
+    assert np.array(bsdf.eval(context, si, mi.Vector3f(-sin, 0 * cos, cos))).max() == 0.0
+    below = mi.SurfaceInteraction3f()
+    below.wi = mi.Vector3f(0.0, 0.0, -1.0)
+    below.uv = mi.Point2f(0.5, 0.5)
+    assert np.array(bsdf.sample(context, below, 0.5, mi.Point2f(0.5, 0.5))[1]).max() == 0.0
+
+
+def test_schlick_and_fit_renders_share_the_scene_but_not_the_metal():
+    """``render(conductor=...)``: the two metal models differ on gold pixels only, and the
+    fit's ``conductor_fits`` are recorded; an unknown model is refused."""
+    scene = load_scene("ward2002")
+    backend = MitsubaBackend(MitsubaSettings(resolution=RESOLUTION, spp_reference=16,
+                                             spp_rgb=16, max_depth=3, pass_spp=16))
+    frame = backend.prepare(scene, _Quiet())
+    tables = rgb_tables(scene, "sharp", "prefiltered", get_illuminant("A"))
+    fit = backend.render(tables, (0,))
+    before = backend.render(tables, (0,), conductor="schlick")
+    conductor = np.array([scene.materials[s.material].kind == "conductor"
+                          for s in scene.surfaces] + [False])
+    gold = conductor[frame.surface]
+    assert gold.sum() > 10
+    # Same sample stream: elsewhere only light that reached a wall off the gold differs.
+    change = np.abs(before - fit).sum(axis=1)
+    assert change[gold].mean() > 1e-3
+    assert change[~gold].mean() < 0.1 * change[gold].mean()
+    assert backend.conductor_fits and all(
+        max(f["rms"]) < 0.005 for f in backend.conductor_fits.values())
+    with pytest.raises(SharpRGBError, match="conductor model"):
+        MitsubaSettings(conductor="principled")

@@ -11,6 +11,7 @@ import PyOpenColorIO as OCIO
 import pytest
 
 from sharprgb import cli
+from sharprgb.errors import SharpRGBError
 from sharprgb.render.report import (
     DISPLAY,
     XYZ_CHROMATICITIES,
@@ -180,3 +181,25 @@ def test_cli_runs_and_reports_user_errors(tmp_path, scene, capsys):
     status = cli.main(["validate", "--scene", "ward2020", "--ocio", str(config)])
     assert status == 2
     assert 'unknown scene "ward2020"' in capsys.readouterr().err
+
+
+def test_a_failed_image_write_stops_the_report(tmp_path, scene, monkeypatch):
+    # Images are written on a worker thread; its error surfaces at a later image or at
+    # finish(), before results.json, and what was written stays whole (atomic files only).
+    import sharprgb.render.report as report_module
+
+    written = []
+
+    def failing_png(path, pixels):
+        if len(written) == 2:
+            raise SharpRGBError(f"cannot write {path}: disk full")
+        written.append(path)
+
+    monkeypatch.setattr(report_module, "write_png", failing_png)
+    writer = ReportWriter(tmp_path / "out", DisplayPipeline(minimal_config()))
+    with pytest.raises(SharpRGBError, match="disk full"):
+        result = run_validation(load_scene(scene), resolution=16, bands=20, spaces=["sharp"],
+                                image_sink=writer)
+        writer.finish(result)
+    assert not (tmp_path / "out" / "results.json").exists()
+    assert not [p for p in (tmp_path / "out" / "images").iterdir() if p.name.startswith(".")]

@@ -24,12 +24,15 @@ from .palette_file import PaletteError, read_palettes
 from .scene_edits import (
     DOMINANT_KEY,
     LIGHT_KEY,
+    METAL_MODEL_KEY,
     PALETTES_KEY,
     Edit,
     EditError,
     clamped,
     commit,
+    conductor_fallbacks,
     dominant,
+    metal_model,
     over_one,
     plan_assign,
     plan_lights,
@@ -126,10 +129,19 @@ def _report_done(operator, message: str, edits) -> None:
     if bright:
         warnings.append("metal base colors above 1, which Cycles clamps to 1 (render in a "
                         f"wider working space, e.g. Linear Sharp RGB): {', '.join(bright)}")
+    fallbacks = conductor_fallbacks(edits)
+    if fallbacks:
+        warnings.append(f"metals built with the F82 tint, not as a Physical Conductor: "
+                        f"{', '.join(fallbacks)}")
     if warnings:
         operator.report({"WARNING"}, f"{message}; " + "; ".join(warnings))
     else:
         operator.report({"INFO"}, message)
+
+
+def has_conductor_node() -> bool:
+    """Whether this Blender has the Metallic BSDF node (4.3 and later)."""
+    return hasattr(bpy.types, "ShaderNodeBsdfMetallic")
 
 
 def _converter(info, palette) -> tuple[Converter, str]:
@@ -279,14 +291,22 @@ class SHARPRGB_OT_apply_palette(_SceneOperator, bpy.types.Operator):
 
     illuminant: StringProperty(name="Illuminant", default="",
                                description="Dominant illuminant (empty: the scene's)")
+    metal_model: StringProperty(
+        name="Metal Model", default="",
+        description="How metals are built: F82 (Principled BSDF, Specular Tint) or "
+                    "PHYSICAL_CONDUCTOR (Metallic BSDF with the palette's fitted per-channel "
+                    "IOR and Extinction); empty: the scene's, else F82")
 
     def plan(self, context):
         info = checked_config()
         palettes = stored_palettes(context.scene)
         palette = dominant(context.scene, palettes, self.illuminant)
+        model = metal_model(context.scene, self.metal_model)
         converter, note = _converter(info, palette)
-        edits, names = plan_materials(bpy.data.materials, palette, converter)
+        edits, names = plan_materials(bpy.data.materials, palette, converter, model=model,
+                                      conductor_node=has_conductor_node())
         edits.append(Edit(context.scene, f"[{DOMINANT_KEY}]", palette.illuminant))
+        edits.append(Edit(context.scene, f"[{METAL_MODEL_KEY}]", model))
         return edits, f"{len(names)} materials set for {palette.illuminant}{note}"
 
 
@@ -319,7 +339,8 @@ class SHARPRGB_OT_assign_swatch(_SceneOperator, bpy.types.Operator):
         swatch = self.swatch or context.scene.sharprgb.swatch
         converter, note = _converter(info, palette)
         materials = _selected_materials(context)
-        edits = plan_assign(materials, swatch, palette, converter)
+        edits = plan_assign(materials, swatch, palette, converter,
+                            metal_model(context.scene), has_conductor_node())
         return edits, f'"{swatch}" on {len(materials)} materials{note}'
 
 
@@ -354,7 +375,9 @@ def _switch_edits(context, info, illuminant: str):
     """Edits setting every swatched material and spectrum-tagged lamp for ``illuminant``."""
     palette = dominant(context.scene, stored_palettes(context.scene), illuminant)
     converter, note = _converter(info, palette)
-    edits, materials = plan_materials(bpy.data.materials, palette, converter, required=False)
+    edits, materials = plan_materials(bpy.data.materials, palette, converter, required=False,
+                                      model=metal_model(context.scene),
+                                      conductor_node=has_conductor_node())
     lamp_edits, lamps, _ = _lamp_edits(context, info, palette)
     if not materials and not lamps:
         raise EditError("no material shows a swatch and no lamp has a "

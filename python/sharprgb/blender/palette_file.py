@@ -64,6 +64,22 @@ def _matrix(value, where, field) -> tuple[tuple[float, ...], ...]:
     return tuple(_triple(row, where, f"{field}[{i}]") for i, row in enumerate(value))
 
 
+def _conductor(value, where, field) -> dict | None:
+    """A metal's optional per-channel ``{"ior", "extinction"}`` (``None`` when absent)."""
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise _fail(where, field, "must be an object with ior and extinction, or null")
+    ior = _triple(_get(value, "ior", where, f"{field}.ior"), where, f"{field}.ior")
+    extinction = _triple(_get(value, "extinction", where, f"{field}.extinction"),
+                         where, f"{field}.extinction")
+    if min(ior) <= 0:
+        raise _fail(where, f"{field}.ior", "must be three positive numbers")
+    if min(extinction) < 0:
+        raise _fail(where, f"{field}.extinction", "must be three numbers of at least 0")
+    return {"ior": ior, "extinction": extinction}
+
+
 class Palette:
     """One palette file: its dominant illuminant, space, swatches and light colors.
 
@@ -76,7 +92,9 @@ class Palette:
     matrix_from_XYZ_D65
         3×3 matrix from CIE XYZ (D65 display white) to the space.
     swatches
-        ``{name: {"kind", "rgb", "f82_tint"}}`` (``f82_tint`` ``None`` except for metals).
+        ``{name: {"kind", "rgb", "f82_tint", "conductor"}}`` (``f82_tint`` ``None`` except
+        for metals; ``conductor`` a metal's fitted per-channel ``{"ior", "extinction"}`` in
+        the palette's space, ``None`` where the palette has none).
     lights
         ``{illuminant name: rgb}``: lamp colors with this palette's illuminant dominant.
     """
@@ -128,11 +146,13 @@ class Palette:
                            where, f"{field}.kind")
             rgb = _triple(_get(entry, "rgb", where, f"{field}.rgb"),
                           where, f"{field}.rgb")
-            tint = None
+            tint = conductor = None
             if kind == "metal":
                 tint = _triple(_get(entry, "f82_tint", where, f"{field}.f82_tint"),
                                where, f"{field}.f82_tint")
-            self.swatches[name] = {"kind": kind, "rgb": rgb, "f82_tint": tint}
+                conductor = _conductor(entry.get("conductor"), where, f"{field}.conductor")
+            self.swatches[name] = {"kind": kind, "rgb": rgb, "f82_tint": tint,
+                                   "conductor": conductor}
         lights = _field(document, "lights", where)
         if not isinstance(lights, list):
             raise _fail(where, "lights", "must be a list")

@@ -10,7 +10,18 @@ Custom properties the add-on reads and writes (they survive without the add-on):
   without it a material named like a swatch gets that swatch);
 * ``light["sharprgb_illuminant"]``: the illuminant (spectrum) of a lamp, on the light data;
 * ``scene["sharprgb_palettes"]``: the loaded palettes (JSON text);
-* ``scene["sharprgb_dominant"]``: the dominant illuminant the scene is set for.
+* ``scene["sharprgb_dominant"]``: the dominant illuminant the scene is set for;
+* ``scene["sharprgb_metal_model"]``: how metals are built (:data:`METAL_MODELS`; absent:
+  ``F82``).
+
+Metals: ``F82`` sets the Principled BSDF (Metallic 1, Base Color F0, Specular Tint the F82
+tint); ``PHYSICAL_CONDUCTOR`` builds a Metallic BSDF node (``ShaderNodeBsdfMetallic``,
+Blender 4.3+) named :data:`CONDUCTOR_NODE` with the swatch's fitted per-channel IOR and
+Extinction and routes the material output through it, the Principled BSDF still set as for
+``F82`` (so switching back, or opening the file in an older Blender, keeps a metal).  A metal
+falls back to ``F82`` where the palette has no fit for it, the Blender has no Metallic BSDF,
+or the palette's space is not the working space (n and k do not convert between spaces);
+:func:`conductor_fallbacks` names those.
 """
 
 from __future__ import annotations
@@ -18,15 +29,21 @@ from __future__ import annotations
 from .colors import Converter
 from .palette_file import Palette, PaletteError, PaletteSet, from_text, to_text
 
-__all__ = ["MATERIAL_KEY", "LIGHT_KEY", "PALETTES_KEY", "DOMINANT_KEY", "EditError", "Edit",
-           "commit", "clamped", "over_one", "stored_palettes", "store_palettes", "principled",
-           "swatch_of",
+__all__ = ["MATERIAL_KEY", "LIGHT_KEY", "PALETTES_KEY", "DOMINANT_KEY", "METAL_MODEL_KEY",
+           "METAL_MODELS", "CONDUCTOR_NODE", "EditError", "Edit",
+           "commit", "clamped", "over_one", "conductor_fallbacks", "stored_palettes",
+           "store_palettes", "principled", "swatch_of", "metal_model",
            "plan_materials", "plan_assign", "plan_lights", "dominant"]
 
 MATERIAL_KEY = "sharprgb_swatch"
 LIGHT_KEY = "sharprgb_illuminant"
 PALETTES_KEY = "sharprgb_palettes"
 DOMINANT_KEY = "sharprgb_dominant"
+METAL_MODEL_KEY = "sharprgb_metal_model"
+#: How metals are built: Principled BSDF F82 tint, or a Metallic BSDF Physical Conductor.
+METAL_MODELS = ("F82", "PHYSICAL_CONDUCTOR")
+#: Name of the Metallic BSDF node the add-on builds and owns.
+CONDUCTOR_NODE = "sharprgb conductor"
 
 
 class EditError(ValueError):
@@ -83,6 +100,70 @@ def over_one(edits: list[Edit]) -> list[str]:
     return found
 
 
+class _ConductorEdit(Edit):
+    """Build or update the material's Physical Conductor node and route the output through it
+    (``ior`` ``None``: route the output back through the Principled BSDF)."""
+
+    def __init__(self, material, node, ior=None, extinction=None):
+        super().__init__(material, "", None)
+        self.node = node
+        self.ior = ior
+        self.extinction = extinction
+
+    def apply(self) -> None:
+        tree = self.target.node_tree
+        outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
+        output = next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
+        conductor = tree.nodes.get(CONDUCTOR_NODE)
+        if self.ior is None:
+            if conductor is not None and output is not None and any(
+                    link.from_node == conductor for link in output.inputs["Surface"].links):
+                tree.links.new(self.node.outputs["BSDF"], output.inputs["Surface"])
+            return
+        if conductor is None:
+            conductor = tree.nodes.new("ShaderNodeBsdfMetallic")
+            conductor.name = conductor.label = CONDUCTOR_NODE
+            conductor.location = (self.node.location[0], self.node.location[1] + 300)
+        conductor.fresnel_type = "PHYSICAL_CONDUCTOR"
+        if self.node.distribution in ("GGX", "MULTI_GGX"):
+            conductor.distribution = self.node.distribution
+        conductor.inputs["IOR"].default_value = self.ior
+        conductor.inputs["Extinction"].default_value = self.extinction
+        for name in ("Roughness", "Normal"):
+            source = self.node.inputs[name]
+            if source.links:
+                tree.links.new(source.links[0].from_socket, conductor.inputs[name])
+            elif name == "Roughness":
+                conductor.inputs[name].default_value = source.default_value
+        if output is None:
+            output = tree.nodes.new("ShaderNodeOutputMaterial")
+        tree.links.new(conductor.outputs["BSDF"], output.inputs["Surface"])
+
+
+class _Fallback(Edit):
+    """A metal built as F82 although the Physical Conductor was asked for, and why."""
+
+    def __init__(self, label: str, why: str):
+        super().__init__(None, "", None, label)
+        self.why = why
+
+    def apply(self) -> None:
+        pass
+
+
+def conductor_fallbacks(edits: list[Edit]) -> list[str]:
+    """``"material (why)"`` for each metal built as F82 instead of a Physical Conductor."""
+    return [f"{edit.label} ({edit.why})" for edit in edits if isinstance(edit, _Fallback)]
+
+
+def metal_model(scene, asked: str = "") -> str:
+    """The metal model to build: ``asked`` if given, else the scene's, else ``F82``."""
+    model = asked or str(scene.get(METAL_MODEL_KEY, "")) or METAL_MODELS[0]
+    if model not in METAL_MODELS:
+        raise EditError(f'metal model "{model}" is not one of {", ".join(METAL_MODELS)}')
+    return model
+
+
 def stored_palettes(scene) -> PaletteSet:
     """The palettes loaded into ``scene`` (raise :class:`EditError` if none)."""
     text = scene.get(PALETTES_KEY)
@@ -130,7 +211,8 @@ def swatch_of(material, palette: Palette) -> str:
     return material.name if material.name in palette.swatches else ""
 
 
-def _material_edits(material, swatch: str, palette: Palette, converter: Converter) -> list[Edit]:
+def _material_edits(material, swatch: str, palette: Palette, converter: Converter,
+                    model: str = "F82", conductor_node: bool = False) -> list[Edit]:
     if swatch not in palette.swatches:
         raise EditError(f'material "{material.name}" asks for swatch "{swatch}", which the '
                         f"palette for {palette.illuminant} ({palette.where}) does not have")
@@ -140,8 +222,11 @@ def _material_edits(material, swatch: str, palette: Palette, converter: Converte
                         "(or use nodes) before applying the palette")
     entry = palette.swatches[swatch]
     base = converter.color(entry["rgb"])
+    physical = None
+    if entry["kind"] == "metal":
+        physical, why = _physical(entry, model, conductor_node, converter)
     edits = [Edit(node.inputs["Base Color"], "default_value", (*base, 1.0), material.name,
-                  metal=entry["kind"] == "metal"),
+                  metal=entry["kind"] == "metal" and physical is None),
              Edit(material, "diffuse_color", (*base, 1.0)),
              Edit(material, f"[{MATERIAL_KEY}]", swatch)]
     if entry["kind"] == "metal":
@@ -149,21 +234,46 @@ def _material_edits(material, swatch: str, palette: Palette, converter: Converte
         edits += [Edit(node.inputs["Metallic"], "default_value", 1.0),
                   Edit(node.inputs["Specular Tint"], "default_value", (*tint, 1.0)),
                   Edit(material, "metallic", 1.0)]
+        if physical is not None:
+            edits.append(_ConductorEdit(material, node, physical["ior"],
+                                        physical["extinction"]))
+        else:
+            if why:
+                edits.append(_Fallback(material.name, why))
+            if conductor_node:
+                edits.append(_ConductorEdit(material, node))
     return edits
 
 
+def _physical(entry: dict, model: str, conductor_node: bool, converter: Converter):
+    """(the swatch's conductor fit, '') for a Physical Conductor, else (None, why not)."""
+    if model != "PHYSICAL_CONDUCTOR":
+        return None, ""
+    if not conductor_node:
+        return None, "this Blender has no Metallic BSDF node (4.3 and later have it)"
+    if entry.get("conductor") is None:
+        return None, "the palette has no ior/extinction fit for it"
+    if not converter.same_space:
+        return None, ("the palette's space is not the working space; n and k do not convert: "
+                      "load the palette of the working space")
+    return entry["conductor"], ""
+
+
 def plan_materials(materials, palette: Palette, converter: Converter,
-                   required: bool = True) -> tuple[list[Edit], list[str]]:
+                   required: bool = True, model: str = "F82",
+                   conductor_node: bool = False) -> tuple[list[Edit], list[str]]:
     """Edits giving every material that shows a swatch its value; and their names.
 
-    ``required``: raise when no material shows a swatch.
+    ``required``: raise when no material shows a swatch.  ``model``: how metals are built
+    (:data:`METAL_MODELS`); ``conductor_node``: whether this Blender has the Metallic BSDF.
     """
     edits: list[Edit] = []
     names: list[str] = []
     for material in materials:
         swatch = swatch_of(material, palette)
         if swatch:
-            edits += _material_edits(material, swatch, palette, converter)
+            edits += _material_edits(material, swatch, palette, converter, model,
+                                     conductor_node)
             names.append(material.name)
     if required and not names:
         some = ", ".join(list(palette.swatches)[:5])
@@ -172,7 +282,8 @@ def plan_materials(materials, palette: Palette, converter: Converter,
     return edits, names
 
 
-def plan_assign(materials, swatch: str, palette: Palette, converter: Converter) -> list[Edit]:
+def plan_assign(materials, swatch: str, palette: Palette, converter: Converter,
+                model: str = "F82", conductor_node: bool = False) -> list[Edit]:
     """Edits assigning ``swatch`` to each of ``materials``."""
     if not materials:
         raise EditError("no material selected: select objects with a material")
@@ -182,7 +293,7 @@ def plan_assign(materials, swatch: str, palette: Palette, converter: Converter) 
                         f"{', ...' if len(palette.swatches) > 8 else ''}")
     edits: list[Edit] = []
     for material in materials:
-        edits += _material_edits(material, swatch, palette, converter)
+        edits += _material_edits(material, swatch, palette, converter, model, conductor_node)
     return edits
 
 

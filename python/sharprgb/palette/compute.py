@@ -14,6 +14,7 @@ import numpy as np
 
 from sharprgb import __version__
 from sharprgb.colorimetry import display_white_XYZ, grid_report, observer_name, white_XYZ
+from sharprgb.conductor_fit import FIT_COS, fit_conductor
 from sharprgb.illuminants import Illuminant, get_illuminant
 from sharprgb.palette.materials import MaterialSet
 from sharprgb.palette.metal_tints import COS_82, f82_tint, gulbrandsen_edge_color
@@ -65,6 +66,11 @@ class Palette:
         (n,) ``""``, ``"negative"``, ``"above-1"`` or ``"negative+above-1"``.
     f82_tint, edge_color
         (n, 3) metals' OpenPBR F82 tint and Standard Surface edge color; NaN for others.
+    conductor_ior, conductor_extinction, conductor_rms
+        (n, 3) metals' per-channel n, k fitted (without scale) so the conductor Fresnel
+        curve matches the metal's spectral Fresnel curve prefiltered at every angle
+        (:func:`sharprgb.conductor_fit.fit_conductor`: what Cycles' Physical Conductor,
+        Mitsuba and pbrt take), and the fit's cos θ-weighted RMS; NaN for others.
     lights
         The dominant light (white) and any secondary lights, relative to it.
     grids
@@ -86,6 +92,9 @@ class Palette:
     lights: tuple[Light, ...] = ()
     grids: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
+    conductor_ior: np.ndarray | None = None
+    conductor_extinction: np.ndarray | None = None
+    conductor_rms: np.ndarray | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -257,6 +266,9 @@ def compute_palette(
     delta_e = np.full(count, np.nan)
     tint = np.full((count, 3), np.nan)
     edge = np.full((count, 3), np.nan)
+    ior = np.full((count, 3), np.nan)
+    extinction = np.full((count, 3), np.nan)
+    fit_rms = np.full((count, 3), np.nan)
     grids = []
     for wavelengths, indices, values in materials.spectral_groups():
         prefilter = Prefilter.build(wavelengths, illuminant, space, display_white, cat, observer)
@@ -272,6 +284,10 @@ def compute_palette(
                 F82 = prefilter.apply(grazing)
                 tint[i] = f82_tint(rgb[i], F82)
                 edge[i] = gulbrandsen_edge_color(rgb[i], F82)
+            curve = materials.materials[i].fresnel_reflectance
+            if curve is not None:
+                fit = fit_conductor(FIT_COS, prefilter.apply(curve), scale=False)
+                ior[i], extinction[i], fit_rms[i] = fit.eta, fit.k, fit.rms
     for i, material in enumerate(materials.materials):
         if not material.spectral:
             rgb[i] = passthrough_colors(
@@ -294,6 +310,9 @@ def compute_palette(
         lights,
         tuple(grids),
         {"cos_theta_edge": COS_82, "secondary": tuple(get_illuminant(s) for s in secondary)},
+        ior,
+        extinction,
+        fit_rms,
     )
 
 

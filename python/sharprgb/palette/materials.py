@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from sharprgb.colorimetry import INTEGRATION_WAVELENGTHS
+from sharprgb.conductor_fit import FIT_COS
 from sharprgb.datasets import dataset_names, load_materials
 from sharprgb.errors import InputError, SharpRGBError, UnknownNameError, closest_names
 from sharprgb.metals import Metal, get_metal, metal_names, read_nk_csv
@@ -65,6 +66,9 @@ class Material:
         The spectrum prefiltered for the color (``None`` for pass-through RGB).
     grazing_reflectance
         Metals only: the Fresnel reflectance at cos θ = 1/7, for the edge tint.
+    fresnel_reflectance
+        Metals only: the Fresnel reflectance at each cos θ of
+        :data:`sharprgb.conductor_fit.FIT_COS` (angles, bands), for the per-channel n, k fit.
     rgb, rgb_space
         RGB-only materials: the linear input values and the key of their color space.
     source_id
@@ -81,6 +85,7 @@ class Material:
     rgb: np.ndarray | None = None
     rgb_space: str | None = None
     source_id: str | None = None
+    fresnel_reflectance: np.ndarray | None = None
 
     @property
     def spectral(self) -> bool:
@@ -179,6 +184,7 @@ def metal_material(metal: Metal, argument: str, name: str | None = None) -> Mate
         wavelengths=grid,
         reflectance=reflectance[0],
         grazing_reflectance=reflectance[1],
+        fresnel_reflectance=metal.reflectance(grid, FIT_COS),
     )
 
 

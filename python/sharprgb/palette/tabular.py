@@ -130,6 +130,20 @@ PALETTE_JSON_SCHEMA: dict = {
                     "gamut": {"enum": ["", "negative", "above-1", "negative+above-1"]},
                     "f82_tint": _TRIPLE_OR_NULL,
                     "edge_color": _TRIPLE_OR_NULL,
+                    "conductor": {
+                        "oneOf": [
+                            {"type": "null"},
+                            {
+                                "type": "object",
+                                "required": ["ior", "extinction", "rms"],
+                                "properties": {
+                                    "ior": _TRIPLE,
+                                    "extinction": _TRIPLE,
+                                    "rms": _TRIPLE,
+                                },
+                            },
+                        ]
+                    },
                 },
             },
         },
@@ -162,6 +176,17 @@ def _triple(values: np.ndarray) -> list[float] | None:
     return [float(v) for v in values]
 
 
+def _conductor(palette: Palette, index: int) -> dict | None:
+    """A metal's fitted per-channel ``{"ior", "extinction", "rms"}``, else ``None``."""
+    if palette.conductor_ior is None:
+        return None
+    ior = _triple(palette.conductor_ior[index])
+    if ior is None:
+        return None
+    return {"ior": ior, "extinction": _triple(palette.conductor_extinction[index]),
+            "rms": _triple(palette.conductor_rms[index])}
+
+
 def palette_document(palette: Palette, extra_provenance: dict | None = None) -> dict:
     """The JSON palette as a Python dict (see :data:`PALETTE_JSON_SCHEMA`).
 
@@ -190,6 +215,7 @@ def palette_document(palette: Palette, extra_provenance: dict | None = None) -> 
                 "gamut": str(palette.gamut[i]),
                 "f82_tint": _triple(palette.f82_tint[i]),
                 "edge_color": _triple(palette.edge_color[i]),
+                "conductor": _conductor(palette, i),
             }
         )
     lights = [

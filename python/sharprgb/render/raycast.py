@@ -101,7 +101,12 @@ class TriangleBVH:
     def build(
         cls, vertices: np.ndarray, faces: np.ndarray, leaf_size: int = LEAF_SIZE
     ) -> TriangleBVH:
-        """Build the hierarchy by median splits along the widest axis of the centroids."""
+        """Build the hierarchy by median splits along the widest axis of the centroids.
+
+        Each node's triangles are stably sorted along that axis and halved.  The nodes of one
+        depth are split together (one segmented sort per level, not one per node); nodes are
+        then numbered as a depth-first build that pushes both children would number them.
+        """
         vertices = np.asarray(vertices, dtype=np.float64)
         faces = np.asarray(faces, dtype=np.int64)
         corners = vertices[faces]
@@ -109,45 +114,78 @@ class TriangleBVH:
         tri_max = corners.max(axis=1)
         centroids = corners.mean(axis=1)
         order = np.arange(len(faces))
-        box_min, box_max, left, right, start, count = [], [], [], [], [], []
-        # Explicit stack of (node index, first, last) over ``order``; children are appended,
-        # so node numbering is a fixed function of the input.
-        stack = [(0, 0, len(faces))]
-        box_min.append(None), box_max.append(None), left.append(-1), right.append(-1)
-        start.append(0), count.append(0)
+        # Structural nodes in level order: their range of ``order``, box and children.
+        firsts, lasts, lows, highs, kids = [], [], [], [], []
+        level = (np.array([0]), np.array([len(faces)]))
+        nodes = 0
+        while level[0].size:
+            first, last = level
+            nodes += first.size  # the next level's first node
+            sizes = last - first
+            segment = np.repeat(np.arange(first.size), sizes)
+            positions = np.arange(sizes.sum()) - np.repeat(np.cumsum(sizes) - sizes, sizes) \
+                + np.repeat(first, sizes)
+            index = order[positions]
+            offsets = np.cumsum(sizes) - sizes
+            firsts.append(first), lasts.append(last)
+            lows.append(np.minimum.reduceat(tri_min[index], offsets))
+            highs.append(np.maximum.reduceat(tri_max[index], offsets))
+            split = sizes > leaf_size
+            children = np.full((first.size, 2), -1, dtype=np.int64)
+            if split.any():
+                spread = (np.maximum.reduceat(centroids[index], offsets)
+                          - np.minimum.reduceat(centroids[index], offsets))
+                axis = np.argmax(spread, axis=1)
+                inner = split[segment]
+                key = centroids[index[inner], axis[segment[inner]]]
+                ranked = np.lexsort((key, segment[inner]))  # stable within each node
+                order[positions[inner]] = index[inner][ranked]
+                middle = first[split] + sizes[split] // 2
+                count = int(split.sum())
+                children[split, 0] = nodes + 2 * np.arange(count)
+                children[split, 1] = nodes + 2 * np.arange(count) + 1
+                level = (np.stack([first[split], middle], axis=1).reshape(-1),
+                         np.stack([middle, last[split]], axis=1).reshape(-1))
+            else:
+                level = (np.array([], dtype=np.int64), np.array([], dtype=np.int64))
+            kids.append(children)
+        first, last = np.concatenate(firsts), np.concatenate(lasts)
+        low, high, kids = np.concatenate(lows), np.concatenate(highs), np.concatenate(kids)
+        # Number the nodes as the depth-first build does: a node's two children get the next
+        # two numbers when it is split; the right one (pushed last) is split first.
+        number = np.zeros(len(first), dtype=np.int64)
+        stack, counter = [0], 1
+        kid_list = kids.tolist()
         while stack:
-            node, first, last = stack.pop()
-            index = order[first:last]
-            lo = tri_min[index].min(axis=0)
-            hi = tri_max[index].max(axis=0)
-            box_min[node], box_max[node] = lo, hi
-            if last - first <= leaf_size:
-                start[node], count[node] = first, last - first
+            left_kid, right_kid = kid_list[stack.pop()]
+            if left_kid < 0:
                 continue
-            spread = centroids[index].max(axis=0) - centroids[index].min(axis=0)
-            axis = int(np.argmax(spread))
-            middle = (last - first) // 2
-            ranked = np.argsort(centroids[index, axis], kind="stable")
-            order[first:last] = index[ranked]
-            children = []
-            for bounds in ((first, first + middle), (first + middle, last)):
-                children.append(len(box_min))
-                box_min.append(None), box_max.append(None), left.append(-1), right.append(-1)
-                start.append(0), count.append(0)
-                stack.append((children[-1], *bounds))
-            left[node], right[node] = children
+            number[left_kid], number[right_kid] = counter, counter + 1
+            counter += 2
+            stack += (left_kid, right_kid)
+        leaf = kids[:, 0] < 0
+        box_min, box_max = np.empty_like(low), np.empty_like(high)
+        box_min[number], box_max[number] = low, high
+        left = np.full(len(first), -1, dtype=np.int64)
+        right = np.full(len(first), -1, dtype=np.int64)
+        left[number[~leaf]] = number[kids[~leaf, 0]]
+        right[number[~leaf]] = number[kids[~leaf, 1]]
+        start = np.zeros(len(first), dtype=np.int64)
+        count = np.zeros(len(first), dtype=np.int64)
+        start[number[leaf]] = first[leaf]
+        count[number[leaf]] = (last - first)[leaf]
         v0 = corners[:, 0]
         pad = 1e-9 * max(1.0, float(np.abs(vertices).max()))
         return cls(
             v0=v0,
             edge1=corners[:, 1] - v0,
             edge2=corners[:, 2] - v0,
-            box_min=np.array(box_min) - pad,
-            box_max=np.array(box_max) + pad,
-            left=np.array(left, dtype=np.int64),
-            right=np.array(right, dtype=np.int64),
-            start=np.array(start, dtype=np.int64),
-            count=np.array(count, dtype=np.int64),
+            box_min=box_min - pad,
+            box_max=box_max + pad,
+            left=left,
+            right=right,
+            start=start,
+            count=count,
             order=order,
         )
 

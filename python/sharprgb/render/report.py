@@ -3,8 +3,9 @@
 Every image is written through OpenImageIO: the renders as scene-linear EXR in their rendering
 space (white-balanced to D65, divided by the Lab white ``Y_n`` so 1.0 is the exposure's
 white) with the space's ``chromaticities`` attribute, and as PNG previews made by the OCIO
-config's ``sRGB - Display`` view from the EXR's color space.  ΔE maps, the error chart and the
-u′v′ gamut plot are matplotlib figures.  Files appear atomically (temporary file + rename).
+config's ``sRGB - Display`` view from the EXR's color space, on a worker thread while the run
+goes on.  ΔE maps, the error chart and the u′v′ gamut plot are matplotlib figures
+(:mod:`sharprgb.render.report_figures`).  Files appear atomically (temporary file + rename).
 """
 
 from __future__ import annotations
@@ -12,20 +13,19 @@ from __future__ import annotations
 import html
 import json
 import os
+from collections import deque
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from sharprgb.errors import SharpRGBError
 from sharprgb.io_utils import atomic_path, atomic_write, ensure_writable_dir, without_write_time
+from sharprgb.render.report_figures import DE_SCALE_MAX, write_figures
 from sharprgb.render.report_table import label as _label
 from sharprgb.render.report_table import table_html as _markdown_table_html
 from sharprgb.render.report_table import table_markdown
-from sharprgb.render.validate import (
-    EXACTNESS_THRESHOLD,
-    PAPER_TABLE1,
-    ValidationResult,
-)
+from sharprgb.render.validate import EXACTNESS_THRESHOLD, ValidationResult
 from sharprgb.spaces import XYZ_CHROMATICITIES, exr_chromaticities, get_space
 
 __all__ = [
@@ -43,8 +43,10 @@ __all__ = [
 
 #: The display every preview is made for.
 DISPLAY = "sRGB - Display"
-#: Top of the ΔE false-color scale (values above are shown at the top color).
-DE_SCALE_MAX = 10.0
+#: Images a :class:`ReportWriter` holds queued for writing at most (each is P x 3 floats).
+PENDING_IMAGES = 3
+#: OpenImageIO attributes of the PNG previews (libpng's "sub" filter, zlib level 4).
+PNG_SETTINGS = {"png:filter": 16, "png:compressionLevel": 4}
 
 
 def find_ocio_config(explicit: str | os.PathLike | None = None):
@@ -142,6 +144,10 @@ def write_png(path: Path, display_pixels: np.ndarray) -> None:
 
     height, width, channels = display_pixels.shape
     spec = oiio.ImageSpec(width, height, channels, "uint8")
+    # One row filter instead of libpng's adaptive choice of all five: ~3x faster to write,
+    # files ~20 % larger, pixels the same.
+    for name, value in PNG_SETTINGS.items():
+        spec.attribute(name, value)
     _write(path, spec, np.ascontiguousarray(np.clip(display_pixels, 0, 1), dtype=np.float32))
 
 
@@ -188,14 +194,17 @@ class ReportWriter:
         self.renders: list[dict] = []
         self._de94: dict[str, np.ndarray] = {}
         self._de2000: dict[str, np.ndarray] = {}
+        # Images are written on one worker thread while the next render is computed
+        # (OpenImageIO and OCIO work outside the GIL); at most PENDING_IMAGES wait.
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="sharprgb-report")
+        self._pending: deque = deque()
 
     def __call__(self, *, kind, key, space, display_xyz, white_Y, de94, de2000, case, shape):
-        """Write one image (EXR + PNG preview) and keep its ΔE maps for the figures."""
-        color_space = get_space(space)
-        pixels = color_space.from_XYZ(display_xyz / white_Y).reshape(*shape, 3)
-        write_exr(self.images / f"{key}.exr", pixels, space)
-        write_png(self.images / f"{key}.png",
-                  self.display.to_display(pixels, color_space.ocio_name))
+        """Queue one image (EXR + PNG preview) and keep its ΔE maps for the figures."""
+        while len(self._pending) >= PENDING_IMAGES:
+            self._pending.popleft().result()
+        self._pending.append(self._pool.submit(self._write_image, key, space, display_xyz,
+                                               white_Y, shape))
         entry = {
             "key": key,
             "space": space,
@@ -212,8 +221,24 @@ class ReportWriter:
         self._de94[key] = de94.reshape(shape).astype(np.float32)
         self._de2000[key] = de2000.reshape(shape).astype(np.float32)
 
+    def _write_image(self, key: str, space: str, display_xyz: np.ndarray, white_Y: float,
+                     shape: tuple[int, int]) -> None:
+        color_space = get_space(space)
+        # A C-contiguous matrix: numpy's (P, 3) @ (3, 3).T skips BLAS and is ~10x slower.
+        matrix = np.ascontiguousarray(color_space.matrix_from_XYZ_D65.T)
+        pixels = ((display_xyz / white_Y) @ matrix).reshape(*shape, 3)
+        write_exr(self.images / f"{key}.exr", pixels, space)
+        write_png(self.images / f"{key}.png",
+                  self.display.to_display(pixels, color_space.ocio_name))
+
+    def wait(self) -> None:
+        """Block until every queued image is written (re-raising a write's error)."""
+        while self._pending:
+            self._pending.popleft().result()
+
     def finish(self, result: ValidationResult) -> dict[str, Path]:
         """Write ``results.json``, ``table.md``, the figures and ``index.html``."""
+        self.wait()  # a failed image write stops the report before results.json
         paths = {}
         paths["results"] = self.out / "results.json"
         with atomic_write(paths["results"]) as handle:
@@ -222,102 +247,12 @@ class ReportWriter:
         paths["table"] = self.out / "table.md"
         with atomic_write(paths["table"]) as handle:
             handle.write(table_markdown(result))
-        paths.update(self._figures(result))
+        maps = {"de94": self._de94, "de2000": self._de2000}
+        paths.update(write_figures(result, self.renders, maps, self.figures))
         paths["html"] = self.out / "index.html"
         with atomic_write(paths["html"]) as handle:
             handle.write(self._html(result))
         return paths
-
-    # -- figures -----------------------------------------------------------------------
-    def _figures(self, result: ValidationResult) -> dict[str, Path]:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        # A context, not a global update: later figures in the same process keep their style.
-        with plt.rc_context({"font.size": 8, "svg.hashsalt": "sharprgb"}):
-            return self._draw_figures(plt, result)
-
-    def _draw_figures(self, plt, result: ValidationResult) -> dict[str, Path]:
-        paths = {}
-        lightings = list(dict.fromkeys(r["lighting"] for r in self.renders))
-        for metric, maps in (("de94", self._de94), ("de2000", self._de2000)):
-            for lighting in lightings:
-                path = self.figures / f"{metric}_{lighting}.png"
-                self._error_maps(plt, result, lighting, metric, maps, path)
-                paths[f"{metric}_{lighting}"] = path
-        paths["chart"] = self.figures / "errors.png"
-        self._chart(plt, result, paths["chart"])
-        paths["gamut"] = self.figures / "gamut_uv.png"
-        _gamut_plot(plt, paths["gamut"])
-        return paths
-
-    def _error_maps(self, plt, result, lighting, metric, maps, path) -> None:
-        renders = [r for r in self.renders if r["lighting"] == lighting]
-        cases = list(dict.fromkeys((r["method"], r["dominant"]) for r in renders))
-        spaces = list(result.spaces)
-        figure, axes = plt.subplots(
-            len(cases), len(spaces), figsize=(1.6 * len(spaces) + 0.9, 1.6 * len(cases) + 0.5),
-            squeeze=False, constrained_layout=True,
-        )
-        image = None
-        for i, (method, dominant) in enumerate(cases):
-            for j, space in enumerate(spaces):
-                axis = axes[i, j]
-                axis.set_xticks([])
-                axis.set_yticks([])
-                match = [r for r in renders if (r["method"], r["dominant"], r["space"])
-                         == (method, dominant, space)]
-                if not match:
-                    axis.set_visible(False)
-                    continue
-                image = axis.imshow(_thumbnail(maps[match[0]["key"]]), cmap="inferno",
-                                    vmin=0, vmax=DE_SCALE_MAX, interpolation="nearest")
-                row = result.row(lighting, method, dominant, space, None)
-                p50, p98 = (row.de94_p50, row.de94_p98) if metric == "de94" else (
-                    row.de2000_p50, row.de2000_p98)
-                axis.set_title(f"{_label(space)}: {p50:.2f} / {p98:.2f}", fontsize=7)
-                if j == 0:
-                    axis.set_ylabel(method if dominant is None else f"{method}\n{dominant} dom.",
-                                    fontsize=7)
-        name = "ΔE*94" if metric == "de94" else "ΔE2000"
-        if image is not None:
-            bar = figure.colorbar(image, ax=axes, shrink=0.8, extend="max")
-            bar.set_label(f"{name} (scale clipped at {DE_SCALE_MAX:g})")
-        figure.suptitle(f"{name} per pixel, {lighting} (titles: 50th / 98th percentile)")
-        _save(plt, figure, path)
-
-    def _chart(self, plt, result: ValidationResult, path: Path) -> None:
-        groups = list(dict.fromkeys((r.lighting, r.method, r.dominant) for r in result.rows))
-        spaces = list(result.spaces)
-        figure, axes = plt.subplots(2, 1, figsize=(8.5, 5.6), constrained_layout=True)
-        width = 0.8 / len(spaces)
-        colors = plt.get_cmap("tab10")
-        for axis, percentile in zip(axes, ("p50", "p98"), strict=True):
-            for j, space in enumerate(spaces):
-                values = [getattr(result.row(*g, space, None), f"de94_{percentile}")
-                          for g in groups]
-                positions = np.arange(len(groups)) + (j - (len(spaces) - 1) / 2) * width
-                axis.bar(positions, values, width, label=_label(space), color=colors(j))
-                paper = [PAPER_TABLE1.get(g, {}).get(space) for g in groups]
-                if result.scene == "ward2002" and any(p is not None for p in paper):
-                    index = 0 if percentile == "p50" else 1
-                    xs = [x for x, p in zip(positions, paper, strict=True) if p is not None]
-                    ys = [p[index] for p in paper if p is not None]
-                    axis.scatter(xs, ys, marker="_", s=120, color="black", zorder=3,
-                                 label="paper (path-traced)" if j == 0 else None)
-            axis.set_xticks(np.arange(len(groups)))
-            axis.set_xticklabels(
-                [f"{g[0]}\n{g[1]}" + (f"\n{g[2]} dom." if g[2] and g[0] == "both" else "")
-                 for g in groups], fontsize=7,
-            )
-            axis.set_ylabel(f"ΔE*94, {percentile[1:]}th percentile")
-            axis.grid(axis="y", alpha=0.3)
-        axes[0].legend(ncol=len(spaces) + 1, fontsize=7, loc="upper right")
-        figure.suptitle("Error of each RGB render against the spectral reference (cf. the paper's "
-                        "Figure 7)")
-        _save(plt, figure, path)
 
     # -- HTML ----------------------------------------------------------------------------
     def _html(self, result: ValidationResult) -> str:
@@ -466,62 +401,3 @@ class ReportWriter:
             cells.append("</tr>")
         cells.append("</table>")
         return "\n".join(cells)
-
-
-#: Largest side of a ΔE map panel in the figures (a panel is ~1.6 in at 110 dpi).
-THUMBNAIL = 192
-
-
-def _thumbnail(image: np.ndarray) -> np.ndarray:
-    """The map at no more than :data:`THUMBNAIL` pixels a side, each the max of its block.
-
-    The figure shows a panel at under 200 pixels; the maximum keeps a single bad pixel
-    visible, which a mean or a subsample would hide.  (The EXR maps keep every pixel.)
-    """
-    step = -(-max(image.shape[:2]) // THUMBNAIL)
-    if step <= 1:
-        return image
-    height, width = (-(-n // step) * step for n in image.shape[:2])
-    padded = np.pad(image, ((0, height - image.shape[0]), (0, width - image.shape[1])),
-                    mode="edge")
-    return padded.reshape(height // step, step, width // step, step).max(axis=(1, 3))
-
-
-def _save(plt, figure, path: Path) -> None:
-    with atomic_path(path) as temp:
-        figure.savefig(temp, dpi=110, metadata={"Software": None})
-    plt.close(figure)
-
-
-def _gamut_plot(plt, path: Path) -> None:
-    """The paper's Figure 1: sRGB and Sharp primaries on the CIE 1976 u′v′ diagram."""
-    import colour
-
-    from sharprgb.colorimetry import spectral_locus_xy
-    from sharprgb.datasets import load_materials
-    from sharprgb.prefilter import Prefilter
-
-    locus = colour.xy_to_Luv_uv(spectral_locus_xy("1931"))
-    figure, axis = plt.subplots(figsize=(5.2, 4.8), constrained_layout=True)
-    axis.plot(*np.vstack([locus, locus[:1]]).T, color="black", lw=1, label="spectral locus")
-    styles = {"srgb": ("tab:blue", "-"), "sharp": ("tab:red", "-"),
-              "acescg": ("tab:green", ":"), "rec2020": ("tab:purple", ":")}
-    for key, (color, style) in styles.items():
-        primaries = colour.xy_to_Luv_uv(np.asarray(get_space(key).primaries))
-        axis.plot(*np.vstack([primaries, primaries[:1]]).T, color=color, ls=style,
-                  lw=1.6 if style == "-" else 1, label=f"{_label(key)} primaries")
-    checker = load_materials("colorchecker")
-    XYZ = Prefilter.build(checker.wavelengths, "D65", "xyz").xyz(checker.values)
-    points = colour.xy_to_Luv_uv(colour.XYZ_to_xy(XYZ))
-    axis.scatter(*points.T, s=10, color="0.3", label="ColorChecker under D65", zorder=3)
-    white = colour.xy_to_Luv_uv(np.array([0.3127, 0.3290]))
-    axis.scatter(*white, marker="+", s=60, color="black", label="D65")
-    axis.set_xlabel("u′")
-    axis.set_ylabel("v′")
-    axis.set_xlim(-0.05, 0.7)
-    axis.set_ylim(-0.05, 0.65)
-    axis.set_aspect("equal")
-    axis.grid(alpha=0.3)
-    axis.legend(fontsize=7, loc="lower right")
-    axis.set_title("Sharp vs sRGB primaries, CIE 1976 u′v′ (cf. the paper's Figure 1)")
-    _save(plt, figure, path)

@@ -25,6 +25,8 @@ and pbrt's conductors, are given one fitted to the prefiltered Fresnel curve ove
 from __future__ import annotations
 
 import math
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -230,6 +232,8 @@ def render_spectral(
     reflectances and Fresnel factors are shared by all lightings.
 
     ``progress`` is an optional callable given the number of pixels done after each chunk.
+    Chunks are shaded on one thread per core (numpy releases the GIL in its loops); each
+    writes only its own rows, so the result does not depend on the number of threads.
     """
     pixels = view.pixels
     mirror_slot = np.full(pixels, -1, dtype=np.int64)
@@ -237,7 +241,8 @@ def render_spectral(
     masks = [_light_mask(view.direct.shape[1], lights) for lights in lightings]
     outputs = [np.zeros((pixels, 3)) for _ in lightings]
     surface = view.primary.surface
-    for begin in range(0, pixels, chunk):
+
+    def shade(begin: int) -> None:
         end = min(begin + chunk, pixels)
         rho = tables.diffuse[surface[begin:end]]
         slots = mirror_slot[begin:end]
@@ -274,6 +279,9 @@ def render_spectral(
             output[begin:end] = radiance @ tables.cmf_weights
         if progress is not None:
             progress(end - begin)
+
+    with ThreadPoolExecutor(os.cpu_count() or 1) as pool:
+        list(pool.map(shade, range(0, pixels, chunk)))
     return outputs
 
 

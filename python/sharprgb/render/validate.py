@@ -27,6 +27,7 @@ space of the lighting, and the exposure of the previews).
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable, Sequence
 
@@ -45,6 +46,7 @@ from sharprgb.render.validate_cases import (  # noqa: F401  (re-exported: the pu
     Case,
     Row,
     ValidationResult,
+    _apply,
     _lab,
     _slug,
     _stats,
@@ -119,6 +121,24 @@ def _delta_e_stats(de94: np.ndarray, de2000: np.ndarray) -> dict:
             "de2000_p50": float(p2000[0]), "de2000_p98": float(p2000[1])}
 
 
+def _one_blas_thread(function):
+    """Run ``function`` with OpenBLAS on one thread.
+
+    The shading's products are thin ((P, 2) by (2, 3)); on them OpenBLAS's worker threads
+    only spin, and on a busy 2-core machine they made each product ~10x slower.
+    """
+
+    @functools.wraps(function)
+    def wrapper(*args, **kwargs):
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(1, user_api="blas"):
+            return function(*args, **kwargs)
+
+    return wrapper
+
+
+@_one_blas_thread
 def run_validation(
     scene: Scene,
     resolution: int = 512,
@@ -217,6 +237,7 @@ def run_validation(
     surface_pixels = [np.flatnonzero(surface == i) for i in range(len(surface_names))]
     timings["rgb_shading_s"] = 0.0
     timings["delta_e_s"] = 0.0
+    timings["image_sink_s"] = 0.0
     row_timings: list[dict] = []
     references_sent: set[str] = set()
     total = sum(len(_adapt_variants(space, adapt_in)) if case.method != "naive" else 1
@@ -240,7 +261,7 @@ def run_validation(
                 if (cone, adapt) not in lab_references:
                     adaptation = matrix_adaptation(
                         case.white / case.white[1], white, get_cat(adapt, space))
-                    reference_xyz = reference_of[case.lighting.name] @ adaptation.T
+                    reference_xyz = _apply(reference_of[case.lighting.name], adaptation)
                     lab_references[(cone, adapt)] = _lab(reference_xyz, Y_n, white)
                     reference_key = (f"reference_{_slug(case.lighting.name)}_"
                                      f"{_slug(case.white_name)}-white")
@@ -248,13 +269,15 @@ def run_validation(
                         reference_key += f"_{_slug(space)}-balance"
                     if image_sink is not None and reference_key not in references_sent:
                         references_sent.add(reference_key)
+                        t0 = time.perf_counter()
                         image_sink(kind="reference", key=reference_key, space="xyz",
                                    display_xyz=reference_xyz, white_Y=Y_n, de94=None,
                                    de2000=None, case=case, shape=(height, width))
+                        timings["image_sink_s"] += time.perf_counter() - t0
                     if second_of is not None and adapt == "sharp" and not any(
                             n["lighting"] == case.lighting.name
                             and n["white"] == case.white_name for n in noise_cases):
-                        second_lab = _lab(second_of[case.lighting.name] @ adaptation.T, Y_n,
+                        second_lab = _lab(_apply(second_of[case.lighting.name], adaptation), Y_n,
                                           white)
                         noise_cases.append({
                             "lighting": case.lighting.name, "white": case.white_name,
@@ -281,7 +304,7 @@ def run_validation(
                 balance = "naive" if case.method == "naive" else "prefiltered"
                 to_display = display_matrix(space, balance, case.white, display_white, adapt,
                                             observer)
-                display_xyz = rendered @ to_display.T
+                display_xyz = _apply(rendered, to_display)
                 de94, de2000 = delta_e_maps(lab_reference, _lab(display_xyz, Y_n, white))
                 timings["delta_e_s"] += time.perf_counter() - t0
                 stats = _delta_e_stats(de94, de2000)
@@ -296,7 +319,7 @@ def run_validation(
                         "lighting": case.lighting.name, "white": case.white_name,
                         "space": space, **_delta_e_stats(*delta_e_maps(
                             _lab(display_xyz, Y_n, white),
-                            _lab(second @ to_display.T, Y_n, white))),
+                            _lab(_apply(second, to_display), Y_n, white))),
                     })
                 dominant = None if case.dominant is None else case.dominant.name
                 rows.append(Row(
@@ -332,7 +355,8 @@ def run_validation(
                         tabled = backend.gold_with_table(rgb_table, case.light_indices)
                         chosen = gold & ~other_light  # ΔE on these pixels only: it is the cost
                         de94_table, _ = delta_e_maps(
-                            lab_reference[chosen], _lab(tabled[chosen] @ to_display.T, Y_n, white))
+                            lab_reference[chosen],
+                            _lab(_apply(tabled[chosen], to_display), Y_n, white))
                         gold_table = _stats(de94_table)
                     exact_cases.append({
                         "lighting": case.lighting.name,
@@ -348,9 +372,11 @@ def run_validation(
                     })
                 if image_sink is not None:
                     suffix = "" if adapt == "sharp" else f"_{_slug(space)}-balance"
+                    t0 = time.perf_counter()
                     image_sink(kind="render", key=f"{case.key}_{space}{suffix}", space=space,
                                display_xyz=display_xyz, white_Y=Y_n, de94=de94, de2000=de2000,
                                case=case, shape=(height, width))
+                    timings["image_sink_s"] += time.perf_counter() - t0
                 progress.advance()
     exactness = _exactness(exact_cases, bands, pixel_lights is not None, noisy)
     geometry = {

@@ -8,8 +8,10 @@ statistics, and the :class:`Row` / :class:`ValidationResult` a run returns.
 
 from __future__ import annotations
 
+import os
 import warnings
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import colour
@@ -223,19 +225,61 @@ def light_groups(scene: Scene, light_indices: Sequence[int]) -> list[tuple[Illum
     return [(illuminant, tuple(lamps)) for illuminant, lamps in groups.values()]
 
 
+#: Pixels per thread of the per-pixel colorimetry (a multiple of every SIMD width, so each
+#: pixel meets the same ufunc loop as in one call over the whole image).
+ROWS_PER_THREAD = 32768
+
+
+def _by_rows(function, *arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``function`` applied to (P, 3) ``arrays`` in row chunks on threads, results joined.
+
+    numpy releases the GIL in its loops, so colour-science's per-pixel formulas run on every
+    core; each row's result is the one a single call gives (the formulas are per pixel).
+    """
+    rows = arrays[0].shape[0]
+    workers = min(os.cpu_count() or 1, -(-rows // ROWS_PER_THREAD))
+    if arrays[0].ndim != 2 or workers < 2:
+        return function(*arrays)
+    starts = range(0, rows, ROWS_PER_THREAD)
+    with ThreadPoolExecutor(workers) as pool:
+        parts = list(pool.map(lambda s: function(*(a[s:s + ROWS_PER_THREAD] for a in arrays)),
+                              starts))
+    return tuple(np.concatenate(chunks) for chunks in zip(*parts, strict=True))
+
+
 def _lab(XYZ: np.ndarray, white_Y: float, display_white: np.ndarray) -> np.ndarray:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        return colour.XYZ_to_Lab(XYZ / white_Y, colour.XYZ_to_xy(display_white))
+    xy = colour.XYZ_to_xy(display_white)
+
+    def lab(values: np.ndarray) -> tuple[np.ndarray]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return (colour.XYZ_to_Lab(values / white_Y, xy),)
+
+    return _by_rows(lab, np.asarray(XYZ))[0]
 
 
 def delta_e_maps(lab_reference: np.ndarray, lab_test: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per-pixel ΔE94 (graphic arts weights) and ΔE2000 between two Lab images."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        de94 = colour.delta_E(lab_reference, lab_test, method="CIE 1994")
-        de2000 = colour.delta_E(lab_reference, lab_test, method="CIE 2000")
-    return np.asarray(de94), np.asarray(de2000)
+    """Per-pixel ΔE94 (graphic arts weights) and ΔE2000 between two Lab images.
+
+    colour-science computes both; a (P, 3) image is split into row chunks over threads.
+    """
+    def maps(reference: np.ndarray, test: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            de94 = colour.delta_E(reference, test, method="CIE 1994")
+            de2000 = colour.delta_E(reference, test, method="CIE 2000")
+        return np.asarray(de94), np.asarray(de2000)
+
+    return _by_rows(maps, np.asarray(lab_reference), np.asarray(lab_test))
+
+
+def _apply(values: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``values @ matrix.T`` for (..., 3) values, with the transpose made C-contiguous.
+
+    numpy multiplies (P, 3) by a transposed (non-contiguous) 3x3 without BLAS, about ten
+    times slower on a 512² image; the contiguous copy gives the same products.
+    """
+    return values @ np.ascontiguousarray(matrix.T)
 
 
 def _stats(values: np.ndarray) -> dict:

@@ -52,6 +52,11 @@ __all__ = ["QUALITY", "CyclesSettings", "CyclesBackend", "bpy_versions", "bpy_py
 #: Samples per pixel of ``--quality``.
 QUALITY: dict[str, int] = {"test": 16, "preview": 64, "final": 1024}
 
+#: How the add-on builds a metal (:attr:`CyclesSettings.metal_model`): the Principled BSDF
+#: with F0 and the F82 tint, or the Metallic BSDF's Physical Conductor with a per-channel
+#: n, k fitted to the prefiltered Fresnel curve (Blender 4.3 and later).
+METAL_MODELS = ("F82", "PHYSICAL_CONDUCTOR")
+
 #: What the backend prints before a protocol line (see :mod:`blender_job`).
 PREFIX = "SHARPRGB "
 
@@ -126,6 +131,10 @@ class CyclesSettings:
         Render threads (0: Blender's choice, every core).
     display_white
         The display white of the palettes (as the tables were made).
+    metal_model
+        How metals are built (:data:`METAL_MODELS`): ``F82`` (Principled BSDF, Base Color F0
+        and Specular Tint) or ``PHYSICAL_CONDUCTOR`` (Metallic BSDF, per-channel IOR and
+        Extinction fitted without scale; Blender 4.3+).
     """
 
     resolution: int = 128
@@ -135,6 +144,12 @@ class CyclesSettings:
     max_depth: int = 2
     threads: int = 0
     display_white: str = "D65"
+    metal_model: str = "F82"
+
+    def __post_init__(self) -> None:
+        if self.metal_model not in METAL_MODELS:
+            raise SharpRGBError(f'Cycles metal model "{self.metal_model}" is not one of '
+                                f"{', '.join(METAL_MODELS)}")
 
     @property
     def direct(self) -> bool:
@@ -260,6 +275,7 @@ class CyclesBackend:
         self.scene: Scene | None = None
         self._renders: dict[tuple, tuple[np.ndarray, float]] = {}
         self._palettes: dict[tuple, Path] = {}
+        self.conductor_fits: dict[tuple, dict] = {}
         self.timings: dict[str, float] = {"blender_start_s": time.perf_counter() - start,
                                           "cycles_render_s": 0.0, "cycles_job_s": 0.0}
 
@@ -308,7 +324,8 @@ class CyclesBackend:
                     "ocio": self.info["ocio"], "transport": self.settings.transport,
                     **{k: v for k, v in self.settings.cycles().items() if k != "spp"},
                     "working_spaces": self.working_spaces, "denoising": False,
-                    "seeds": {"render": 0, "noise floor": 1}}
+                    "seeds": {"render": 0, "noise floor": 1},
+                    "metal_model": self.settings.metal_model}
         return Frame(frame.width, frame.height, frame.surface, frame.pixel_lights,
                      frame.geometry, frame.spectral, settings)
 
@@ -324,25 +341,44 @@ class CyclesBackend:
         return self.reference.second_references(light_sets)
 
     # -- rendering ----------------------------------------------------------------------
-    def _palette(self, tables: RGBTables) -> Path:
-        if tables.key not in self._palettes:
-            path = self.folder / f"palette_{len(self._palettes):03d}.json"
-            document = palette_document(self.scene, tables, self.settings.display_white)
-            path.write_text(json.dumps(document), encoding="utf-8")
-            self._palettes[tables.key] = path
-        return self._palettes[tables.key]
+    def has_conductor_node(self) -> bool:
+        """Whether this Blender has the Metallic BSDF (its Physical Conductor): 4.3 and later."""
+        return _version_key(self.info["blender"]) >= (4, 3)
 
-    def _lamp_render(self, tables: RGBTables, light: int, seed: int
+    def _palette(self, tables: RGBTables, model: str) -> Path:
+        physical = model == "PHYSICAL_CONDUCTOR"
+        key = (tables.key, physical)
+        if key not in self._palettes:
+            path = self.folder / f"palette_{len(self._palettes):03d}.json"
+            fits: dict = {}
+            document = palette_document(self.scene, tables, self.settings.display_white,
+                                        conductor=physical, fits=fits)
+            for name, fit in fits.items():
+                self.conductor_fits[(*tables.key, name)] = {
+                    "material": name, "space": tables.space, "method": tables.method,
+                    "dominant": tables.dominant, "adapt_in": tables.cat, "scale": False,
+                    **fit.to_json()}
+            path.write_text(json.dumps(document), encoding="utf-8")
+            self._palettes[key] = path
+        return self._palettes[key]
+
+    def _lamp_render(self, tables: RGBTables, light: int, seed: int, model: str | None = None
                      ) -> tuple[np.ndarray, float]:
         """One lamp on, colored by the add-on from the palette of ``tables``."""
-        key = (tables.key, light, seed)
+        model = model or self.settings.metal_model
+        if model == "PHYSICAL_CONDUCTOR" and not self.has_conductor_node():
+            raise SharpRGBError(f"Cycles backend: Blender {self.info['blender']} has no Metallic "
+                                "BSDF (Physical Conductor needs 4.3 or later); use the F82 "
+                                "metal model")
+        key = (tables.key, light, seed, model)
         if key not in self._renders:
             if tables.space not in self.working_spaces:
                 self.check_spaces([tables.space])
             output = self.folder / f"render_{len(self._renders):04d}.exr"
             start = time.perf_counter()
             answer = self.blender.ask({
-                "palette": str(self._palette(tables)), "illuminant": palette_label(tables),
+                "palette": str(self._palette(tables, model)),
+                "illuminant": palette_label(tables), "metal_model": model,
                 "working_space": self.working_spaces[tables.space] if self.info[
                     "working_spaces"] else "",
                 "lights": [self.scene.lights[light].name], "seed": seed,
@@ -354,19 +390,22 @@ class CyclesBackend:
             self._renders[key] = (image, answer["seconds"])
         return self._renders[key]
 
-    def render(self, tables: RGBTables, lights: tuple[int, ...]) -> np.ndarray:
+    def render(self, tables: RGBTables, lights: tuple[int, ...], metal_model: str | None = None
+               ) -> np.ndarray:
         """A Cycles image (P, 3) in ``tables.space`` with the lamps ``lights`` on.
 
         Light transport is linear in the lamps, so the image is the sum of one render per
         lamp (each lamp colored by the add-on): the same image as one render with all of
         them on, without Cycles' random choice of a lamp per sample, and one lamp's render
-        serves every lighting that includes it.
+        serves every lighting that includes it.  ``metal_model``: how metals are built
+        (``None``: :attr:`CyclesSettings.metal_model`).
         """
-        return sum(self._lamp_render(tables, i, 0)[0] for i in lights)
+        return sum(self._lamp_render(tables, i, 0, metal_model)[0] for i in lights)
 
-    def second_render(self, tables: RGBTables, lights: tuple[int, ...]) -> np.ndarray:
+    def second_render(self, tables: RGBTables, lights: tuple[int, ...],
+                      metal_model: str | None = None) -> np.ndarray:
         """The same image from renders with another seed: the noise floor's second image."""
-        return sum(self._lamp_render(tables, i, 1)[0] for i in lights)
+        return sum(self._lamp_render(tables, i, 1, metal_model)[0] for i in lights)
 
     def render_seconds(self, tables: RGBTables, lights: tuple[int, ...]) -> float:
         """Seconds Cycles reported for the (shared) renders :meth:`render` summed."""

@@ -10,7 +10,9 @@ lamps and Cycles settings) comes from ``scene.json`` and its ``.npz``; colors ne
 Protocol: after installing the add-on the script prints ``SHARPRGB {"ready": ...}`` (Blender
 version, config check, working spaces); then each stdin line is a job, answered by one
 ``SHARPRGB {...}`` line (``{"error"}`` if it failed): ``{"scene": path}`` builds the scene,
-``{"palette", "illuminant", "working_space", "lights", "seed", "output"}`` renders one EXR.
+``{"palette", "illuminant", "working_space", "lights", "seed", "output", "metal_model"}``
+renders one EXR (``metal_model``: how the add-on builds metals, ``F82`` or
+``PHYSICAL_CONDUCTOR``).
 """
 
 import importlib
@@ -167,7 +169,7 @@ def run_job(job: dict, lamps: dict) -> dict:
     if job.get("working_space"):
         ops.set_working_space(working_space=job["working_space"], convert_colors=False)
     ops.load_palette(filepath=job["palette"])
-    ops.apply_palette(illuminant=job["illuminant"])
+    ops.apply_palette(illuminant=job["illuminant"], metal_model=job.get("metal_model", "F82"))
     ops.set_lamps(illuminant=job["illuminant"])
     ops.set_view(view="Standard", look="None")
     for name, obj in lamps.items():

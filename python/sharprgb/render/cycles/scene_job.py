@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sharprgb.conductor_fit import ConductorFit, fit_conductor
 from sharprgb.errors import SharpRGBError
 from sharprgb.io_utils import atomic_path, atomic_write
 from sharprgb.palette.metal_tints import COS_82, f82_tint
@@ -94,7 +95,8 @@ def palette_label(tables: RGBTables) -> str:
 
 
 def palette_document(scene: Scene, tables: RGBTables, display_white: str = "D65",
-                     observer: str = "1931") -> dict:
+                     observer: str = "1931", conductor: bool = False,
+                     fits: dict[str, ConductorFit] | None = None) -> dict:
     """The colors of ``tables`` as a palette JSON document the add-on loads.
 
     One swatch per scene material (its first surface's colors): a renderer's own plastic
@@ -102,6 +104,11 @@ def palette_document(scene: Scene, tables: RGBTables, display_white: str = "D65"
     normal-incidence color and the F82 tint of its tabulated prefiltered Fresnel curve at
     cos θ = 1/7 (:func:`~sharprgb.palette.metal_tints.f82_tint`, the palettes' own).  Every
     lamp's spectrum gets its color from ``tables.light_colors``.
+
+    ``conductor``: a metal also gets ``conductor`` ``{"ior", "extinction", "rms",
+    "max_abs"}``, the per-channel n, k fitted *without* scale to the same tabulated curve
+    (:func:`~sharprgb.conductor_fit.fit_conductor`; Cycles' Physical Conductor takes no
+    factor); each fit is also put in ``fits`` (material name → fit) when given.
     """
     space = get_space(tables.space)
     if not space.white_balanced or space.primaries is None:
@@ -116,8 +123,15 @@ def palette_document(scene: Scene, tables: RGBTables, display_white: str = "D65"
             F0 = tables.f0[index]
             F82 = np.array([np.interp(COS_82, tables.fresnel_cos, tables.fresnel[index, :, c])
                             for c in range(3)])
-            materials.append({"name": name, "kind": "metal", "rgb": F0.tolist(),
-                              "f82_tint": f82_tint(F0, F82).tolist()})
+            entry = {"name": name, "kind": "metal", "rgb": F0.tolist(),
+                     "f82_tint": f82_tint(F0, F82).tolist()}
+            if conductor:
+                fit = fit_conductor(tables.fresnel_cos, tables.fresnel[index], scale=False)
+                entry["conductor"] = {"ior": fit.eta.tolist(), "extinction": fit.k.tolist(),
+                                      "rms": fit.rms.tolist(), "max_abs": fit.max_abs.tolist()}
+                if fits is not None:
+                    fits[name] = fit
+            materials.append(entry)
         else:
             materials.append({"name": name, "kind": material.kind,
                               "rgb": tables.reflectance[index].tolist(), "f82_tint": None})

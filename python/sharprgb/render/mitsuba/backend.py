@@ -10,8 +10,8 @@ nothing beyond its lights, and the lights' colors (which differ per method and d
 illuminant) cost no render at all.
 
 Random numbers: pass ``i`` of a render uses seed ``4 · i + stream`` with stream 0 for the
-reference, 1 for the second, independent reference (the noise floor) and 2 for the RGB
-renders, so the three never share samples.
+reference, 1 for the second, independent reference (the noise floor), 2 for the RGB
+renders and 3 for their second seed (:meth:`MitsubaBackend.rgb_again`), so none share samples.
 """
 
 from __future__ import annotations
@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sharprgb.conductor_fit import ConductorFit, fit_conductor
 from sharprgb.errors import SharpRGBError
 from sharprgb.render.backends import Frame
-from sharprgb.render.mitsuba.conductor_fit import ConductorFit, fit_conductor
 from sharprgb.render.mitsuba.llvm import import_mitsuba
 from sharprgb.render.mitsuba.scene_dict import (
     RGB_VARIANT,
@@ -33,10 +33,14 @@ from sharprgb.render.mitsuba.scene_dict import (
     spectral_scene_dict,
     surface_id,
 )
+from sharprgb.render.mitsuba.schlick_bsdf import register_schlick_conductor
 from sharprgb.render.scene import Scene
 from sharprgb.render.shading import SPECULAR_CONDUCTOR, SPECULAR_DIELECTRIC, RGBTables
 
-__all__ = ["QUALITY", "MitsubaSettings", "MitsubaBackend"]
+__all__ = ["QUALITY", "CONDUCTOR_MODELS", "MitsubaSettings", "MitsubaBackend"]
+
+#: How the RGB renders build a conductor (:attr:`MitsubaSettings.conductor`).
+CONDUCTOR_MODELS = ("fit", "schlick")
 
 #: Samples per pixel of ``--quality``: (spectral reference, RGB renders).
 QUALITY: dict[str, tuple[int, int]] = {
@@ -61,6 +65,11 @@ class MitsubaSettings:
         full global illumination (with Russian roulette from depth 5).
     pass_spp
         Samples per render call; calls are averaged, so memory stays bounded.
+    conductor
+        How the RGB renders build a conductor (:data:`CONDUCTOR_MODELS`): ``fit`` (Mitsuba's
+        ``conductor`` with per-channel n, k and scale fitted to the prefiltered Fresnel
+        curve) or ``schlick`` (Schlick's curve on the prefiltered F0, what most RGB
+        renderers do: the "before").
     """
 
     resolution: int = 128
@@ -68,6 +77,12 @@ class MitsubaSettings:
     spp_rgb: int = 512
     max_depth: int = 16
     pass_spp: int = 256
+    conductor: str = "fit"
+
+    def __post_init__(self) -> None:
+        if self.conductor not in CONDUCTOR_MODELS:
+            raise SharpRGBError(f'Mitsuba conductor model "{self.conductor}" is not one of '
+                                f"{', '.join(CONDUCTOR_MODELS)}")
 
     def to_json(self) -> dict:
         """The settings as ``results.json`` reports them."""
@@ -75,7 +90,7 @@ class MitsubaSettings:
                                               "rgb": self.spp_rgb},
                 "max_depth": self.max_depth, "pass_spp": self.pass_spp,
                 "variants": [SPECTRAL_VARIANT, RGB_VARIANT], "integrator": "path",
-                "sampler": "multijitter", "filter": "box"}
+                "sampler": "multijitter", "filter": "box", "conductor": self.conductor}
 
 
 class MitsubaBackend:
@@ -89,7 +104,7 @@ class MitsubaBackend:
         self.mi.set_log_level(self.mi.LogLevel.Error)
         self.scene: Scene | None = None
         self.width = self.height = 0
-        self._rgb_scenes: list = []
+        self._rgb_scenes: dict[tuple[str, int], object] = {}
         self._rgb_cache: dict[tuple, tuple[np.ndarray, float]] = {}
         self._references: dict[tuple[int, int], np.ndarray] = {}
         self.conductor_fits: dict[tuple, dict] = {}
@@ -102,16 +117,12 @@ class MitsubaBackend:
         self.scene = scene
         self.width, self.height = scene.camera.size(self.settings.resolution)
         _check_renderable(scene)
-        mi = self.mi
         progress.start("mitsuba scenes", len(scene.lights))
         start = time.perf_counter()
-        mi.set_variant(RGB_VARIANT)
         for index in range(len(scene.lights)):
-            self._rgb_scenes.append(mi.load_dict(rgb_scene_dict(
-                mi, scene, index, self.width, self.height, self.settings.pass_spp,
-                self.settings.max_depth)))
+            self._rgb_scene(self.settings.conductor, index)
             progress.advance()
-        surface = self._pixel_surfaces(self._rgb_scenes[0])
+        surface = self._pixel_surfaces(self._rgb_scene(self.settings.conductor, 0))
         self.timings["compile_and_load_s"] += time.perf_counter() - start
         geometry = {"pixels": self.width * self.height,
                     "pixels_missed": int(np.sum(surface < 0))}
@@ -120,6 +131,19 @@ class MitsubaBackend:
                     "first_nm": 360.0, "last_nm": 830.0, "bands": None}
         return Frame(self.width, self.height, surface, None, geometry, spectral,
                      self.settings.to_json())
+
+    def _rgb_scene(self, model: str, light: int):
+        """The RGB scene of ``light`` with conductors built as ``model`` (loaded once)."""
+        key = (model, light)
+        mi = self.mi
+        mi.set_variant(RGB_VARIANT)
+        if key not in self._rgb_scenes:
+            if model == "schlick":
+                register_schlick_conductor(mi)
+            self._rgb_scenes[key] = mi.load_dict(rgb_scene_dict(
+                mi, self.scene, light, self.width, self.height, self.settings.pass_spp,
+                self.settings.max_depth, conductor=model))
+        return self._rgb_scenes[key]
 
     def _pixel_surfaces(self, mi_scene) -> np.ndarray:
         """Surface index seen through each pixel centre (-1: nothing), row-major, row 0 top."""
@@ -173,18 +197,20 @@ class MitsubaBackend:
         """The references again from independent random numbers (the noise floor)."""
         return [sum(self._reference(i, 1) for i in lights) for lights in light_sets]
 
-    def _apply_colors(self, mi_scene, tables: RGBTables) -> None:
+    def _apply_colors(self, mi_scene, tables: RGBTables, model: str) -> None:
         mi = self.mi
         params = mi.traverse(mi_scene)
 
         def put(key: str, rgb) -> None:
             params[key] = mi.TensorXf(constant_texel(rgb))
 
-        fit = self._conductor_fit(tables)
+        fit = self._conductor_fit(tables) if model == "fit" else {}
         for index in range(len(self.scene.surfaces)):
             prefix = f"{surface_id(index)}.bsdf"
             kind = tables.specular_kind[index]
-            if kind == SPECULAR_CONDUCTOR:
+            if kind == SPECULAR_CONDUCTOR and model == "schlick":
+                put(f"{prefix}.f0.data", tables.f0[index])
+            elif kind == SPECULAR_CONDUCTOR:
                 put(f"{prefix}.eta.data", fit[index].eta)
                 put(f"{prefix}.k.data", fit[index].k)
                 put(f"{prefix}.specular_reflectance.data", fit[index].scale)
@@ -195,7 +221,7 @@ class MitsubaBackend:
         params.update()
 
     def _conductor_fit(self, tables: RGBTables) -> dict[int, ConductorFit]:
-        fits = {}
+        fits: dict[int, ConductorFit] = {}
         for index in np.flatnonzero(tables.specular_kind[:-1] == SPECULAR_CONDUCTOR):
             fit = fit_conductor(tables.fresnel_cos, tables.fresnel[index])
             fits[int(index)] = fit
@@ -208,22 +234,35 @@ class MitsubaBackend:
             }
         return fits
 
-    def _white_light_image(self, tables: RGBTables, light: int) -> tuple[np.ndarray, float]:
-        key = (tables.key, light)
+    def _white_light_image(self, tables: RGBTables, light: int, model: str | None = None,
+                           stream: int = 2) -> tuple[np.ndarray, float]:
+        model = model or self.settings.conductor
+        key = (tables.key, light, model, stream)
         if key not in self._rgb_cache:
             start = time.perf_counter()
+            mi_scene = self._rgb_scene(model, light)
             self.mi.set_variant(RGB_VARIANT)
-            mi_scene = self._rgb_scenes[light]
-            self._apply_colors(mi_scene, tables)
-            image = self._render(mi_scene, self.settings.spp_rgb, 2)
+            self._apply_colors(mi_scene, tables, model)
+            image = self._render(mi_scene, self.settings.spp_rgb, stream)
             seconds = time.perf_counter() - start
             self.timings["rgb_s"] += seconds
             self._rgb_cache[key] = (image, seconds)
         return self._rgb_cache[key]
 
-    def render(self, tables: RGBTables, lights: tuple[int, ...]) -> np.ndarray:
-        """Σ over ``lights`` of the light's color times its white-light image, per channel."""
-        return sum(self._white_light_image(tables, i)[0] * tables.light_colors[i]
+    def render(self, tables: RGBTables, lights: tuple[int, ...], conductor: str | None = None
+               ) -> np.ndarray:
+        """Σ over ``lights`` of the light's color times its white-light image, per channel.
+
+        ``conductor``: how conductors are built (:data:`CONDUCTOR_MODELS`; ``None``: the
+        settings').
+        """
+        return sum(self._white_light_image(tables, i, conductor)[0] * tables.light_colors[i]
+                   for i in lights)
+
+    def rgb_again(self, tables: RGBTables, lights: tuple[int, ...], conductor: str | None = None
+                  ) -> np.ndarray:
+        """:meth:`render` from independent random numbers (stream 3): the RGB renders' noise."""
+        return sum(self._white_light_image(tables, i, conductor, 3)[0] * tables.light_colors[i]
                    for i in lights)
 
     def render_seconds(self, tables: RGBTables, lights: tuple[int, ...]) -> float:

@@ -26,6 +26,7 @@ from sharprgb.colorimetry import (
     resampling_matrix,
 )
 from sharprgb.errors import SharpRGBError
+from sharprgb.render.mitsuba.schlick_bsdf import PLUGIN as SCHLICK_PLUGIN
 from sharprgb.render.scene import Light, Scene
 from sharprgb.render.shading import dielectric_index
 
@@ -177,17 +178,21 @@ def spectral_scene_dict(mi, scene: Scene, light_index: int, width: int, height: 
 
 
 def rgb_scene_dict(mi, scene: Scene, light_index: int, width: int, height: int, spp: int,
-                   max_depth: int) -> dict:
+                   max_depth: int, conductor: str = "fit") -> dict:
     """The RGB scene with light ``light_index`` alone, white, at :func:`light_scale`.
 
     Material colors are placeholders (updated per render through ``mi.traverse``); a
     conductor is an RGB ``conductor`` with per-channel ``eta``, ``k`` and
-    ``specular_reflectance``, a plastic Mitsuba's ``plastic`` with a linear diffuse term.
+    ``specular_reflectance`` (``conductor="fit"``) or Schlick's curve on an ``f0``
+    (``"schlick"``, :mod:`~sharprgb.render.mitsuba.schlick_bsdf`, registered by the caller),
+    a plastic Mitsuba's ``plastic`` with a linear diffuse term.
     """
     bsdfs = []
     for surface in scene.surfaces:
         material = scene.materials[surface.material]
-        if material.kind == "conductor":
+        if material.kind == "conductor" and conductor == "schlick":
+            bsdfs.append({"type": SCHLICK_PLUGIN, "f0": _bitmap(mi, [1.0] * 3)})
+        elif material.kind == "conductor":
             bsdfs.append({"type": "conductor", "eta": _bitmap(mi, [1.0] * 3),
                           "k": _bitmap(mi, [1.0] * 3),
                           "specular_reflectance": _bitmap(mi, [1.0] * 3)})
