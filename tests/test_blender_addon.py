@@ -451,11 +451,27 @@ def test_palette_carries_a_conductor_fit_that_follows_the_prefiltered_fresnel(pa
 @pytest.mark.parametrize("version", VERSIONS)
 def test_physical_conductor_built_switched_and_undone(version, extension_zip, palette_dir,
                                                       palettes, tmp_path):
-    result = _blender(version, "addon_conductor.py", extension_zip, palette_dir,
+    other_space = tmp_path / "A_srgb.json"  # Linear Rec.709; the working space is Sharp
+    rec709 = palettes["A"].recompute("srgb")
+    write_json(rec709, other_space)
+    result = _blender(version, "addon_conductor.py", extension_zip, palette_dir, other_space,
                       tmp_path=tmp_path)
     steps, states = result["steps"], result["states"]
-    for name in ("load", "apply_physical", "switch_FL2", "apply_f82"):
+    for name in ("load", "apply_physical", "switch_FL2", "apply_f82", "apply_chosen",
+                 "load_other_space", "apply_other_space"):
         assert steps[name]["error"] is None, steps
+    _check_metal_model_choice(version, result, palettes)
+    # The other-space palette: F0 and tint converted into Sharp, the metal left F82, warned.
+    other = states["other space A"]
+    assert other["surface_from"] == "ShaderNodeBsdfPrincipled"
+    to_sharp = get_space("sharp").matrix_from_XYZ_D65 @ np.linalg.inv(
+        get_space("srgb").matrix_from_XYZ_D65)
+    np.testing.assert_allclose(other["principled"]["base_color"][:3],
+                               to_sharp @ _swatch(rec709, "gold")[0], atol=TOLERANCE)
+    reason = ("the palette's space is not the working space; n and k do not convert"
+              if result["has_metallic_node"] else "this Blender has no Metallic BSDF node")
+    assert f"metals built with the F82 tint, not as a Physical Conductor: gold ({reason}" in \
+        result["_log"]
     assert "SCHLICK" in steps["bad_model"]["error"] and states["after bad"] == states["f82 A"]
     for label in ("physical A", "physical FL2", "f82 A"):  # Principled kept in every case
         illuminant = "FL2" if "FL2" in label else "A"
@@ -484,3 +500,138 @@ def test_physical_conductor_built_switched_and_undone(version, extension_zip, pa
                                    rtol=1e-6)
         assert conductor["roughness"] == pytest.approx(0.25)  # taken from the Principled BSDF
     assert states["physical A"]["conductor"] != states["physical FL2"]["conductor"]
+    assert states["chosen A"] == states["physical A"]  # the sidebar's choice, applied
+
+
+def _check_metal_model_choice(version, result, palettes) -> None:
+    """The sidebar's metal-model enum: one store with scene["sharprgb_metal_model"], default
+    F82, Physical Conductor greyed with the reason where Blender has no Metallic BSDF."""
+    chosen = result["chosen"]
+    assert chosen == {"property": "PHYSICAL_CONDUCTOR", "enum": "PHYSICAL_CONDUCTOR",
+                      "after_property": "F82"}
+    available = result["has_metallic_node"]
+    for label, selected in (("f82", "F82"), ("physical", "PHYSICAL_CONDUCTOR")):
+        shown = result["panels"][label]
+        choices = [entry[2:] for entry in shown if entry[:2] == ["prop_enum", "metal_model"]]
+        assert choices == [["F82", True, selected == "F82"],
+                           ["PHYSICAL_CONDUCTOR", available, selected != "F82"]], (version, shown)
+        reason = ["label", "Physical Conductor needs Blender 4.3+ (Metallic BSDF): metals use "
+                  "the F82 tint"]
+        assert (reason in shown) is not available
+    if not available:  # the sidebar's choice on 4.2 still builds F82 (with the warning)
+        assert result["states"]["chosen A"]["surface_from"] == "ShaderNodeBsdfPrincipled"
+        F0, _ = _swatch(palettes["A"], "gold")
+        np.testing.assert_allclose(result["states"]["chosen A"]["principled"]["base_color"][:3],
+                                   F0, atol=TOLERANCE)
+
+
+@pytest.mark.parametrize("version", VERSIONS)
+def test_light_groups_switch_the_physical_conductor_per_layer(version, extension_zip,
+                                                              palette_dir, palettes, tmp_path):
+    """With metals as a Physical Conductor, each group's view layer holds the IOR and
+    Extinction fitted for its own spectrum (4.2: the F82 fallback, switched as before); each
+    group's pass equals the render with that illuminant's palette applied directly."""
+    out = tmp_path / "out"
+    out.mkdir()
+    unfitted = tmp_path / "unfitted"  # gold's FL2 palette without its n, k fit
+    unfitted.mkdir()
+    for name in ILLUMINANTS:
+        document = json.loads((palette_dir / f"{name}_sharp.json").read_text())
+        if name == "FL2":
+            for entry in document["materials"]:
+                if entry["name"] == "gold":
+                    entry["conductor"] = None
+        (unfitted / f"{name}_sharp.json").write_text(json.dumps(document))
+    result = _blender(version, "addon_conductor_light_groups.py", extension_zip, palette_dir,
+                      out, unfitted, tmp_path=tmp_path)
+    steps = dict(result["steps"])
+    refused = steps.pop("groups_unfitted")
+    assert all(step["error"] is None for step in steps.values()), steps
+    conductor = result["has_metallic_node"]
+    if conductor:  # a conductor it cannot switch for FL2: refused, the layers unchanged
+        assert 'material "gold" is a Physical Conductor, but the palette for FL2' in \
+            refused["error"] and "has no ior/extinction fit" in refused["error"]
+        assert result["unfitted_unchanged"]
+    else:  # 4.2: gold is F82 anyway, nothing to refuse
+        assert refused["error"] is None
+    assert result["metal_model"] == "PHYSICAL_CONDUCTOR"
+    principled = "ShaderNodeBsdfPrincipled"
+    expected_links = [["sharprgb_gold", "Base Color", principled],
+                      ["sharprgb_gold_tint", "Specular Tint", principled]]
+    if conductor:
+        expected_links += [["sharprgb_gold_extinction", "Extinction", "ShaderNodeBsdfMetallic"],
+                           ["sharprgb_gold_ior", "IOR", "ShaderNodeBsdfMetallic"]]
+    assert result["links"]["gold"] == sorted(expected_links)
+    assert result["links"]["red"] == [["sharprgb_red", "Base Color", principled]]
+    assert result["surface"] == ("ShaderNodeBsdfMetallic" if conductor else principled)
+    if not conductor:
+        assert "metals built with the F82 tint, not as a Physical Conductor: gold" in \
+            result["_log"]
+    for illuminant in ILLUMINANTS:
+        values = result["layers"][f"sharprgb {illuminant}"]["values"]
+        palette = palettes[illuminant]
+        index = palette.names.index("gold")
+        np.testing.assert_allclose(values["sharprgb_gold"], palette.rgb[index], atol=TOLERANCE)
+        if conductor:
+            np.testing.assert_allclose(values["sharprgb_gold_ior"],
+                                       palette.conductor_ior[index], rtol=1e-6)
+            np.testing.assert_allclose(values["sharprgb_gold_extinction"],
+                                       palette.conductor_extinction[index], rtol=1e-6)
+        else:
+            assert "sharprgb_gold_ior" not in values
+    # The gold plane (right half): group L alone against the same layer rendered with L's
+    # palette applied directly (socket values, no attributes).  Same groups, same samples:
+    # float rounding apart (measured: equal).
+    for illuminant, other in (("A", "FL2"), ("FL2", "A")):
+        mine = _layer_pixels(out / f"groups-{illuminant}.exr")[:, 9:15]
+        direct = _layer_pixels(out / f"{illuminant}-{illuminant}.exr")[:, 9:15]
+        assert mine.max() > 1e-2
+        np.testing.assert_allclose(mine, direct, rtol=1e-5, atol=1e-7)
+        # and it is not what the other spectrum's fit gives (the switch matters)
+        wrong = _layer_pixels(out / f"{other}-{illuminant}.exr")[:, 9:15]
+        assert np.abs(wrong - mine).max() > 1e-2 * mine.max()
+
+
+# --- sharprgb validate --backend cycles --metal-model ----------------------------------------
+
+def test_validate_metal_model_flag(tmp_path, capsys, monkeypatch):
+    """--metal-model reaches CyclesSettings; refused in one line (exit 2, nothing written) with
+    another backend or a Blender without the Metallic BSDF."""
+    from sharprgb.cli import main
+    from sharprgb.errors import SharpRGBError
+    from sharprgb.render.cycles import backend as cycles
+
+    out = tmp_path / "out"
+    base = ["validate", "--resolution", "8", "--quiet", "--out", str(out)]
+    refusals = {
+        ("--backend", "pyrender", "--metal-model", "f82"):
+            "--metal-model applies to --backend cycles only",
+        ("--backend", "mitsuba", "--metal-model", "physical-conductor"):
+            "--metal-model applies to --backend cycles only",
+    }
+    if "4.2.23" in VERSIONS:
+        refusals[("--backend", "cycles", "--blender-version", "4.2.23", "--metal-model",
+                  "physical-conductor")] = ("--metal-model physical-conductor: Blender 4.2.23 has "
+                                            "no Metallic BSDF (4.3 and later)")
+    for options, message in refusals.items():
+        assert main([*base, *options]) == 2, options
+        error = capsys.readouterr().err
+        assert error.count("\n") == 1 and message in error, (options, error)
+    with pytest.raises(SystemExit) as exit_info:  # argparse: not a choice
+        main([*base, "--backend", "cycles", "--metal-model", "schlick"])
+    assert exit_info.value.code == 2 and "invalid choice: 'schlick'" in capsys.readouterr().err
+    assert not out.exists()
+
+    def stub(settings, *args):  # stands in for Blender: say what it was asked to build
+        raise SharpRGBError(f"stub backend: metal model {settings.metal_model}")
+
+    monkeypatch.setattr(cycles, "CyclesBackend", stub)
+    monkeypatch.setattr("sharprgb.commands.blender.package_extension",
+                        lambda path, config: path)  # the zip is the stub's to ignore
+    newest = VERSIONS[-1]
+    for flag, model in ((None, "F82"), ("physical-conductor", "PHYSICAL_CONDUCTOR")):
+        options = ["--backend", "cycles", "--blender-version", newest]
+        if flag:
+            options += ["--metal-model", flag]
+        assert main([*base, *options]) == 2
+        assert f"stub backend: metal model {model}" in capsys.readouterr().err

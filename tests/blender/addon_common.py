@@ -105,11 +105,12 @@ def attempt(operator, **kwargs) -> dict:
 class FakeLayout:
     """Stands in for ``UILayout`` so a panel's ``draw`` runs headless; records what it shows."""
 
-    def __init__(self, shown=None):
+    def __init__(self, shown=None, enabled=True):
         self.shown = [] if shown is None else shown
+        self.enabled = enabled  # a panel greys a part by setting it False
 
     def _child(self, *args, **kwargs):
-        return FakeLayout(self.shown)
+        return FakeLayout(self.shown, self.enabled)
 
     box = row = column = split = _child
 
@@ -122,6 +123,11 @@ class FakeLayout:
     def prop(self, owner, name, text=None, **kwargs):
         getattr(owner, name)  # the property must exist
         self.shown.append(["prop", name])
+
+    def prop_enum(self, owner, name, value, text=None, icon="NONE"):
+        items = owner.bl_rna.properties[name].enum_items
+        assert value in items.keys(), (name, value)  # the enum must offer the value
+        self.shown.append(["prop_enum", name, value, self.enabled, getattr(owner, name) == value])
 
     def operator(self, idname, text=None, icon="NONE", depress=False):
         category, name = idname.split(".")

@@ -1,8 +1,11 @@
-"""In Blender: metals as a Physical Conductor and back (argv: zip, palette folder); JSON out.
+"""In Blender: metals as a Physical Conductor and back (argv: zip, palette folder, a palette
+in another space than the working space); JSON out.
 
 Scene: material "gold" (named like the palette's metal swatch) and "red".  The palette is
 applied for A with the Physical Conductor, read, switched to FL2, read, applied again with
-F82, read.  Blender without the Metallic BSDF (4.2) falls back to F82 with a warning.
+F82, read.  Blender without the Metallic BSDF (4.2) falls back to F82 with a warning.  Then
+the sidebar's metal-model choice (``scene.sharprgb.metal_model``) is drawn, set and used by
+Apply Palette; last the other-space palette is applied as a Physical Conductor (falls back).
 """
 
 import sys
@@ -10,7 +13,7 @@ import sys
 import addon_common as common
 import bpy
 
-common.install(sys.argv[1])
+module = common.install(sys.argv[1])
 common.new_scene()
 for name in ("gold", "red"):
     common.add_material(name)
@@ -49,5 +52,21 @@ steps["apply_f82"] = common.attempt(ops.apply_palette, illuminant="A", metal_mod
 states["f82 A"] = state()
 steps["bad_model"] = common.attempt(ops.apply_palette, illuminant="A", metal_model="SCHLICK")
 states["after bad"] = state()
-common.done({"steps": steps, "states": states,
+scene = bpy.context.scene
+sidebar = module.panels.SHARPRGB_PT_sidebar
+panels = {"f82": common.draw(sidebar)}
+scene.sharprgb.metal_model = "PHYSICAL_CONDUCTOR"  # the sidebar's choice
+chosen = {"property": scene.get("sharprgb_metal_model"), "enum": scene.sharprgb.metal_model}
+panels["physical"] = common.draw(sidebar)
+steps["apply_chosen"] = common.attempt(ops.apply_palette, illuminant="A")  # no metal_model
+states["chosen A"] = state()
+scene["sharprgb_metal_model"] = "F82"
+chosen["after_property"] = scene.sharprgb.metal_model  # one store: the scene property
+# A palette in another space than the working space: n and k do not convert, so F82.
+steps["load_other_space"] = common.attempt(ops.load_palette, filepath=sys.argv[3])
+print("sharprgb-test: other space")
+steps["apply_other_space"] = common.attempt(ops.apply_palette, illuminant="A",
+                                            metal_model="PHYSICAL_CONDUCTOR")
+states["other space A"] = state()
+common.done({"steps": steps, "states": states, "panels": panels, "chosen": chosen,
              "has_metallic_node": hasattr(bpy.types, "ShaderNodeBsdfMetallic")})

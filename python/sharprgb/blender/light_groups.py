@@ -9,6 +9,10 @@ spectrum, summed.  In Blender this is, per illuminant ``L`` of the tagged lamps:
 * every swatched material's Base Color (and a metal's Specular Tint) read from a *View Layer*
   Attribute node ``sharprgb_<material>`` (``sharprgb_<material>_tint``), whose value each
   group's view layer holds as a custom property: the swatch prefiltered for ``L``;
+* a metal built as a Physical Conductor (the scene's metal model ``PHYSICAL_CONDUCTOR`` and
+  the material's output routed through the add-on's Metallic BSDF) reading its IOR and
+  Extinction the same way (``sharprgb_<material>_ior``, ``sharprgb_<material>_extinction``):
+  the per-channel n, k fitted to the Fresnel curve prefiltered for ``L``;
 * the lamps colored for the scene's dominant illuminant ``D`` (the dominant white, the others
   relative): in Linear Sharp RGB, von Kries is diagonal, so a material balanced for ``L``
   times lamp ``L``'s color relative to ``D`` equals the material balanced for ``D`` — every
@@ -27,9 +31,11 @@ import re
 from .colors import Converter
 from .palette_file import Palette, PaletteSet
 from .scene_edits import (
+    CONDUCTOR_NODE,
     LIGHT_KEY,
     Edit,
     EditError,
+    metal_model,
     plan_lights,
     principled,
     swatch_of,
@@ -64,15 +70,34 @@ def layer_name(illuminant: str) -> str:
     return LAYER_PREFIX + illuminant
 
 
-def attribute_name(material_name: str, tint: bool = False) -> str:
-    """The View Layer attribute a material's Base Color (or tint) reads.
+def attribute_name(material_name: str, tint: bool = False, part: str = "") -> str:
+    """The View Layer attribute a material's Base Color (tint, or conductor ``part``) reads.
+
+    ``part``: ``"ior"`` or ``"extinction"`` of a Physical Conductor.
 
     Examples
     --------
     >>> attribute_name("Red paint.001"), attribute_name("Gold", tint=True)
     ('sharprgb_Red_paint_001', 'sharprgb_Gold_tint')
+    >>> attribute_name("Gold", part="ior")
+    'sharprgb_Gold_ior'
     """
-    return GROUP_PREFIX + _slug(material_name) + ("_tint" if tint else "")
+    suffix = "_tint" if tint else (f"_{part}" if part else "")
+    return GROUP_PREFIX + _slug(material_name) + suffix
+
+
+def _conductor(material):
+    """The add-on's Metallic BSDF node if the material's output renders through it, else None."""
+    tree = material.node_tree
+    node = tree.nodes.get(CONDUCTOR_NODE)
+    if node is None:
+        return None
+    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
+    output = next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
+    if output is None or not any(link.from_node == node
+                                 for link in output.inputs["Surface"].links):
+        return None
+    return node
 
 
 class _Build(Edit):
@@ -81,7 +106,7 @@ class _Build(Edit):
     def __init__(self, scene, lamps_by_group, materials, values, bpy):
         super().__init__(scene, "", None)
         self.lamps_by_group = lamps_by_group  # {illuminant: [objects]}
-        self.materials = materials  # [(material, swatch, metal)]
+        self.materials = materials  # [(material, swatch, metal, conductor node or None)]
         self.values = values  # {illuminant: {attribute: (r, g, b)}}
         self.bpy = bpy
 
@@ -108,18 +133,22 @@ class _Build(Edit):
             if layer.name in disabled:
                 layer.use = False
         scene[DISABLED_KEY] = ", ".join(disabled)
-        for material, _, metal in self.materials:
-            _attribute_input(material, "Base Color", attribute_name(material.name))
+        for material, _, metal, conductor in self.materials:
+            node = principled(material)
+            _attribute_input(material, node, "Base Color", attribute_name(material.name))
             if metal:
-                _attribute_input(material, "Specular Tint",
+                _attribute_input(material, node, "Specular Tint",
                                  attribute_name(material.name, tint=True))
+            if conductor is not None:
+                for socket, part in (("IOR", "ior"), ("Extinction", "extinction")):
+                    _attribute_input(material, conductor, socket,
+                                     attribute_name(material.name, part=part), "Vector")
         _compositor(self.bpy, scene, layers)
 
 
-def _attribute_input(material, socket: str, name: str) -> None:
-    """Feed ``socket`` of the material's Principled BSDF from View Layer attribute ``name``."""
+def _attribute_input(material, node, socket: str, name: str, output: str = "Color") -> None:
+    """Feed ``socket`` of ``node`` from View Layer attribute ``name`` (its ``output``)."""
     tree = material.node_tree
-    node = principled(material)
     attribute = next((n for n in tree.nodes if n.bl_idname == "ShaderNodeAttribute"
                       and n.attribute_name == name), None)
     if attribute is None:
@@ -127,8 +156,9 @@ def _attribute_input(material, socket: str, name: str) -> None:
         attribute.attribute_type = "VIEW_LAYER"
         attribute.attribute_name = name
         attribute.label = f"sharprgb: {socket}"
-        attribute.location = (node.location.x - 260, node.location.y - 40)
-    tree.links.new(attribute.outputs["Color"], node.inputs[socket])
+        row = [s.name for s in node.inputs].index(socket)
+        attribute.location = (node.location.x - 260, node.location.y - 40 - 30 * row)
+    tree.links.new(attribute.outputs[output], node.inputs[socket])
 
 
 def _compositor(bpy, scene, layers) -> None:
@@ -212,6 +242,7 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
                             f"loaded: load the palette of the batch made with --illuminant "
                             f"{illuminant}")
         group_palettes[illuminant] = palettes.palette(illuminant)
+    physical = metal_model(scene) == "PHYSICAL_CONDUCTOR"
     materials = []
     for material in bpy.data.materials:
         swatch = swatch_of(material, dominant)
@@ -219,14 +250,18 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
             continue
         if principled(material) is None:
             raise EditError(f'material "{material.name}" has no Principled BSDF node')
-        materials.append((material, swatch, dominant.swatches[swatch]["kind"] == "metal"))
+        metal = swatch in dominant.swatches and dominant.swatches[swatch]["kind"] == "metal"
+        # Only a metal that apply_palette built as a conductor (the output through it) is
+        # switched as one; a fallback to F82 stays F82 under the groups too.
+        conductor = _conductor(material) if physical and metal else None
+        materials.append((material, swatch, metal, conductor))
     if not materials:
         raise EditError("no material shows a swatch: apply the palette first")
     values: dict[str, dict[str, tuple]] = {}
     for illuminant, palette in group_palettes.items():
         converter: Converter = converter_for(palette)
         values[illuminant] = {}
-        for material, swatch, metal in materials:
+        for material, swatch, metal, conductor in materials:
             if swatch not in palette.swatches:
                 raise EditError(f'the palette for {illuminant} ({palette.where}) has no '
                                 f'swatch "{swatch}" (material "{material.name}")')
@@ -235,8 +270,22 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
             if metal:
                 values[illuminant][attribute_name(material.name, tint=True)] = (
                     converter.f82_tint(entry["rgb"], entry["f82_tint"]))
+            if conductor is not None:
+                fit = entry.get("conductor")
+                if fit is None or not converter.same_space:
+                    why = ("has no ior/extinction fit for it" if fit is None else
+                           "is not in the working space (n and k do not convert)")
+                    raise EditError(
+                        f'material "{material.name}" is a Physical Conductor, but the palette '
+                        f"for {illuminant} ({palette.where}) {why}: load palettes with fits "
+                        "in the working space, or apply the palette with metal model F82")
+                values[illuminant][attribute_name(material.name, part="ior")] = fit["ior"]
+                values[illuminant][attribute_name(material.name, part="extinction")] = (
+                    fit["extinction"])
     lamp_edits, _ = plan_lights(bpy.data.lights, dominant, converter_for(dominant))
     edits = [*lamp_edits, _Build(scene, lamps_by_group, materials, values, bpy)]
     groups = ", ".join(f"{name} ({len(objs)} lamps)" for name, objs in lamps_by_group.items())
-    return edits, (f"light groups for {groups}; {len(materials)} materials; lamps set for "
-                   f"dominant {dominant.illuminant}")
+    conductors = sum(conductor is not None for *_, conductor in materials)
+    switched = f" ({conductors} Physical Conductors)" if conductors else ""
+    return edits, (f"light groups for {groups}; {len(materials)} materials{switched}; lamps "
+                   f"set for dominant {dominant.illuminant}")

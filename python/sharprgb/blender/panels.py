@@ -5,9 +5,18 @@ from __future__ import annotations
 import bpy
 
 from . import config_check
-from .operators import blender_spaces, working_space_warning
+from .operators import blender_spaces, has_conductor_node, working_space_warning
 from .palette_file import PaletteError
-from .scene_edits import DOMINANT_KEY, LIGHT_KEY, MATERIAL_KEY, EditError, principled
+from .scene_edits import (
+    DOMINANT_KEY,
+    LIGHT_KEY,
+    MATERIAL_KEY,
+    METAL_MODEL_KEY,
+    METAL_MODELS,
+    EditError,
+    metal_model,
+    principled,
+)
 from .scene_edits import stored_palettes as _stored
 
 __all__ = ["CLASSES", "SharpRGBSettings"]
@@ -48,8 +57,37 @@ def _illuminant_names(self, context, edit_text):
     return [n for n in names if edit_text.lower() in n.lower()]
 
 
+#: Why a Blender without the Metallic BSDF cannot build a Physical Conductor.
+NO_CONDUCTOR = "needs Blender 4.3+ (Metallic BSDF): metals use the F82 tint"
+
+
+def _get_metal_model(self) -> int:
+    # One store for the choice: the scene's sharprgb_metal_model, which the operators read.
+    try:
+        return METAL_MODELS.index(metal_model(self.id_data))
+    except EditError:
+        return 0
+
+
+def _set_metal_model(self, value: int) -> None:
+    self.id_data[METAL_MODEL_KEY] = METAL_MODELS[value]
+
+
+def _metal_items() -> list[tuple[str, str, str, int]]:
+    conductor = ("Metallic BSDF with the palette's per-channel IOR and Extinction, fitted to "
+                 "the prefiltered Fresnel curve")
+    if not has_conductor_node():
+        conductor += f" ({NO_CONDUCTOR})"
+    return [("F82", "F82 Tint", "Principled BSDF: Base Color F0, Specular Tint the F82 tint", 0),
+            ("PHYSICAL_CONDUCTOR", "Physical Conductor", conductor, 1)]
+
+
 class SharpRGBSettings(bpy.types.PropertyGroup):
     """Choices the panels offer (``scene.sharprgb``)."""
+
+    metal_model: bpy.props.EnumProperty(
+        name="Metals", items=_metal_items(), get=_get_metal_model, set=_set_metal_model,
+        description="How Apply Palette builds metals (kept in scene[\"sharprgb_metal_model\"])")
 
     swatch: bpy.props.StringProperty(name="Swatch", search=_swatch_names,
                                      description="Palette swatch to assign")
@@ -78,6 +116,18 @@ def _draw_config(layout, scene) -> bool:
     return True
 
 
+def _draw_metal_model(layout, scene) -> None:
+    """The metal-model choice; Physical Conductor greyed, with the reason, where it cannot be."""
+    row = layout.row(align=True)
+    row.label(text="Metals:")
+    row.prop_enum(scene.sharprgb, "metal_model", "F82")
+    conductor = row.row(align=True)
+    conductor.enabled = has_conductor_node()
+    conductor.prop_enum(scene.sharprgb, "metal_model", "PHYSICAL_CONDUCTOR")
+    if not conductor.enabled:
+        layout.label(text=f"Physical Conductor {NO_CONDUCTOR}", icon="INFO")
+
+
 class SHARPRGB_PT_sidebar(bpy.types.Panel):
     """Palettes, lamps and the dominant illuminant of the scene."""
 
@@ -103,6 +153,7 @@ class SHARPRGB_PT_sidebar(bpy.types.Panel):
         for name in palettes.illuminants:
             grid.operator("sharprgb.switch_illuminant", text=name,
                           depress=(name == current)).illuminant = name
+        _draw_metal_model(layout, scene)
         row = layout.row(align=True)
         row.operator("sharprgb.apply_palette", text="Materials")
         row.operator("sharprgb.set_lamps", text="Lamps")

@@ -107,6 +107,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "more = interreflections against Mitsuba's spectral reference")
     parser.add_argument("--blender-version", default=None, metavar="X.Y.Z",
                         help="cycles: the bpy venv to run (default: the newest in .venv-bpy/)")
+    parser.add_argument("--metal-model", choices=tuple(METAL_MODELS), default=None,
+                        help="cycles: how the add-on builds metals: f82 (Principled BSDF, F0 "
+                             "and the F82 tint; default) or physical-conductor (Metallic BSDF "
+                             "with the palette's per-channel n, k; Blender 4.3 and later)")
     parser.add_argument("--adapt-in", type=_adapt_in, default=None, metavar="sharp,space",
                         help="white balance of the prefiltered renders: sharp (von Kries in "
                              "Sharp, the paper's), space (in the rendering space's own "
@@ -168,6 +172,31 @@ def _warn_about_lamps(scene, spaces: list[str]) -> None:
                 warnings.warn(found.line(), SharpRGBWarning, stacklevel=2)
 
 
+#: ``--metal-model`` choices → the add-on's metal models (CyclesSettings.metal_model).
+METAL_MODELS = {"f82": "F82", "physical-conductor": "PHYSICAL_CONDUCTOR"}
+
+
+def _metal_model(args: argparse.Namespace) -> str:
+    """The Cycles metal model ``--metal-model`` asks for; refused where it cannot be built."""
+    if args.metal_model is None:
+        return METAL_MODELS["f82"]
+    if args.backend != "cycles":
+        raise SharpRGBError("--metal-model applies to --backend cycles only")
+    model = METAL_MODELS[args.metal_model]
+    if model == "PHYSICAL_CONDUCTOR":
+        import re
+
+        from sharprgb.render.cycles.backend import bpy_python
+
+        version, _ = bpy_python(args.blender_version)
+        # The Metallic BSDF (its Physical Conductor) came with Blender 4.3.
+        if tuple(int(part) for part in re.findall(r"\d+", version)[:2]) < (4, 3):
+            raise SharpRGBError(f"--metal-model physical-conductor: Blender {version} has no "
+                                "Metallic BSDF (4.3 and later); use --metal-model f82 or "
+                                "--blender-version of a newer bpy venv")
+    return model
+
+
 def _pass_size(spp: int) -> int:
     """Samples per render call: a square (multijitter's strata), at most 256, dividing spp."""
     for size in (256, 64, 16, 4, 1):
@@ -180,13 +209,14 @@ def _backend(args: argparse.Namespace, resolution: int):
     """The renderer the options ask for (the pyrender one is the default of run_validation)."""
     if args.backend != "cycles" and args.blender_version is not None:
         raise SharpRGBError("--blender-version applies to --backend cycles only")
+    metal_model = _metal_model(args)
     if args.backend == "pyrender":
         for option, given in (("--spp", args.spp), ("--max-depth", args.max_depth)):
             if given is not None:
                 raise SharpRGBError(f"{option} applies to --backend mitsuba or cycles only")
         return None
     if args.backend == "cycles":
-        return _cycles_backend(args, resolution)
+        return _cycles_backend(args, resolution, metal_model)
     if args.bands is not None:
         raise SharpRGBError("--bands applies to the pyrender backend only (Mitsuba samples "
                             "wavelengths continuously)")
@@ -201,7 +231,7 @@ def _backend(args: argparse.Namespace, resolution: int):
     return MitsubaBackend(settings)
 
 
-def _cycles_backend(args: argparse.Namespace, resolution: int):
+def _cycles_backend(args: argparse.Namespace, resolution: int, metal_model: str = "F82"):
     """Cycles against the pyrender reference; the add-on zip built here, Blender started."""
     import tempfile
     from pathlib import Path
@@ -218,7 +248,8 @@ def _cycles_backend(args: argparse.Namespace, resolution: int):
         raise SharpRGBError("no OCIO config to start Blender with: build it with "
                             "sharprgb ocio build (ocio/blender/config.ocio)")
     settings = CyclesSettings(resolution=resolution, spp=args.spp or QUALITY[args.quality],
-                              blender_version=args.blender_version, max_depth=max_depth)
+                              blender_version=args.blender_version, max_depth=max_depth,
+                              metal_model=metal_model)
     if settings.direct:
         reference = PyrenderBackend(resolution, args.bands)
     else:  # interreflections: the Mitsuba spectral reference of the same depth
