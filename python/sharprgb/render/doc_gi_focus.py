@@ -4,7 +4,7 @@ The committed GI table (:mod:`sharprgb.render.doc_gi`) has a noise floor too hig
 two claims: that per-illuminant light groups beat the best single dominant illuminant with
 both lamps on (issue 15), and that the ward2002-fitted basis beats Sharp's p98 by ≥ 25 %
 (issue 13).  Per-pixel noise falls with samples per pixel, not with resolution, so this study
-renders the same room at :data:`FOCUS_SETTINGS` (a quarter of the pixels, 12× the samples) with only
+renders the same room at :data:`FOCUS_SETTINGS` (a quarter of the pixels, 24× the samples) with only
 the tungsten and both-lamps lightings, and in one extra measurement compares the cost of the
 groups with one ordinary render of both lamps at equal noise.
 
@@ -32,13 +32,13 @@ from sharprgb.render.doc_gi import inputs_digest as gi_inputs_digest
 __all__ = ["FOCUS_SETTINGS", "FOCUS_BEGIN", "FOCUS_END", "FOLDER", "inputs_digest",
            "focus_markdown", "write_focus_doc"]
 
-#: What the focused study renders: ward2002 at 32² and 12× the committed GI table's
+#: What the focused study renders: ward2002 at 32² and 24× the committed GI table's
 #: samples, the tungsten and both-lamps lightings only, every space balanced in its own
 #: primaries (the fit was fitted that way; Sharp's own primaries are Sharp's).  sRGB is left
 #: out: balanced in its own primaries it is known to fail with both lamps (docs/validation.md).
 #: ``fit`` is the committed A-dominant fit of docs/spaces.md, relative to ``docs/``.
 FOCUS_SETTINGS = {"scene": "ward2002", "lightings": ["tungsten", "both"], "resolution": 32,
-                  "spp_reference": 6144, "spp_rgb": 3072, "pass_spp": 1024, "max_depth": 16,
+                  "spp_reference": 12288, "spp_rgb": 6144, "pass_spp": 1024, "max_depth": 16,
                   "spaces": ["sharp", "acescg", "rec2020", "fit"],
                   "fit": "images/spaces/ward2002_A_FL2.json", "adapt_in": ["space"]}
 FOLDER = Path("images") / "validation-gi-focus"
