@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 
 import colour
 import numpy as np
@@ -169,6 +170,30 @@ def test_palette_prints_one_warning_line_for_a_dead_channel(tmp_path, capsys):
     lines = [line for line in capsys.readouterr().err.splitlines() if "near zero" in line]
     assert len(lines) == 1 and "HP1" in lines[0] and "blue" in lines[0]
     assert "render in sharp instead" in lines[0]
+
+
+def test_validate_warns_about_a_lamp_that_leaves_a_channel_near_zero():
+    """validate's command layer warns before rendering (no render here: seconds)."""
+    from sharprgb.commands.validate import _warn_about_lamps
+    from sharprgb.errors import SharpRGBWarning
+    from sharprgb.render.scene import load_scene
+
+    # Independently of sharprgb's colorimetry: HP1's blue in sRGB, by colour-science alone.
+    xyz = colour.sd_to_XYZ(colour.SDS_ILLUMINANTS["HP1"], method="Integration")
+    srgb = colour.RGB_COLOURSPACES["sRGB"]
+    rgb = srgb.matrix_XYZ_to_RGB @ (xyz / xyz[1])
+    rgb = rgb / (srgb.matrix_XYZ_to_RGB @ colour.xy_to_XYZ(srgb.whitepoint))
+    assert rgb[2] / rgb.max() < CHANNEL_WARNING
+    scene = load_scene("sodium-street")  # HP1 street lamp and an FL11 shop window
+    with pytest.warns(SharpRGBWarning) as caught:
+        _warn_about_lamps(scene, ["srgb", "sharp"])
+    lines = [str(w.message) for w in caught if issubclass(w.category, SharpRGBWarning)]
+    assert len(lines) == 1, lines
+    assert "HP1" in lines[0] and "blue channel of srgb near zero" in lines[0]
+    assert "render in sharp instead" in lines[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SharpRGBWarning)
+        _warn_about_lamps(scene, ["sharp", "acescg"])  # no lamp trips these: no warning
 
 
 def test_fdf_sensors_are_the_most_concentrated_in_their_intervals():

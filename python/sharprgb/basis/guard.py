@@ -152,5 +152,5 @@ def guard_verdict(held_out: HeldOut, fitted: str = "fit", rivals=RIVALS) -> Verd
     return Verdict(False, standard, (
         f"the fitted basis is WORSE out of sample than {worse}: held-out mean ΔE2000 "
         f"{fit.mean:.2f} on {held_out.materials} materials it was not fitted to{folds}; it "
-        f"is tuned to this scene only — render in {LABELS.get(standard, standard)} instead "
-        f"({pooled[standard].mean:.2f})"))
+        f"is tuned to the materials it was fitted to — render in "
+        f"{LABELS.get(standard, standard)} instead ({pooled[standard].mean:.2f})"))

@@ -15,8 +15,11 @@ PARTS = (
     "texture-luts",
     "validation-figures",
     "validation-gi",
+    "validation-gi-focus",
     "cycles-figures",
+    "specular-study",
     "basis-figures",
+    "basis-other-scenes",
 )
 
 
@@ -28,11 +31,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description=(
             "Regenerate every committed artifact in order: ocio/ (sharprgb ocio build), luts/ "
             "(sharprgb luts build), docs/images/luts/, docs/images/hosts/, docs/images/palettes/, "
-            "docs/images/textures/, luts/textures/ (the Jakob 2019 texture CLFs, about a "
-            "minute), docs/images/validation/ with the results table of "
+            "docs/images/textures/, luts/textures/ (the Jakob 2019 texture CLFs, 1-4 "
+            "minutes), docs/images/validation/ with the results table of "
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
-            "few minutes), docs/images/blender/ (Cycles renders, about two minutes), and "
-            "docs/images/spaces/ with the tables of docs/spaces.md. "
+            "few minutes), docs/images/validation-gi-focus/ (the focused high-spp GI study, "
+            "about six minutes), docs/images/blender/ (Cycles renders, about two minutes), "
+            "docs/images/specular/ with the colored-specular table of docs/validation.md "
+            "(gold before and after in pyrender, Mitsuba and Cycles, a few minutes), "
+            "docs/images/spaces/ with the tables of docs/spaces.md, and "
+            "docs/images/spaces/other-scenes/ (the ward2002 fit on other scenes, pyrender and "
+            "Mitsuba, about eight minutes). "
             "Tests fail when the committed ones are stale."
         ),
     )
@@ -90,14 +98,29 @@ def run(args: argparse.Namespace) -> int:
 
         for path in write_gi_doc(root / "docs"):
             print(path)
+    if "validation-gi-focus" in parts:
+        from sharprgb.render.doc_gi_focus import write_focus_doc
+
+        for path in write_focus_doc(root / "docs"):
+            print(path)
     if "cycles-figures" in parts:
         from sharprgb.render.cycles.doc_figures import write_cycles_doc
 
         for path in write_cycles_doc(root / "docs"):
             print(path)
+    if "specular-study" in parts:
+        from sharprgb.render.specular_study import write_specular_doc
+
+        for path in write_specular_doc(root / "docs"):
+            print(path)
     if "basis-figures" in parts:
         from sharprgb.basis.doc_figures import write_basis_doc
 
         for path in write_basis_doc(root / "docs"):
+            print(path)
+    if "basis-other-scenes" in parts:
+        from sharprgb.basis.other_scenes import write_other_scenes_doc
+
+        for path in write_other_scenes_doc(root / "docs"):
             print(path)
     return 0
