@@ -13,6 +13,7 @@ from sharprgb import interrupts
 from sharprgb.errors import SharpRGBError
 
 __all__ = ["atomic_write", "atomic_path", "ensure_writable_dir", "without_write_time",
+           "write_generated_section",
            "FIXED_ZIP_TIME"]
 
 #: The time stamped on every zip entry (the earliest a zip can hold): reruns are byte-identical.
@@ -108,3 +109,39 @@ def without_write_time(spec) -> None:
     """
     if not spec.getattribute("DateTime"):
         spec.attribute("DateTime", "")  # empty: the EXR writer then writes none
+
+
+def write_generated_section(page: str | Path, begin: str, end: str, body: str) -> bool:
+    r"""Replace what lies between the ``begin`` and ``end`` comments of ``page`` by ``body``.
+
+    The page is rewritten atomically, and only when it exists and carries ``begin`` (a
+    generator run on a copy of the docs without the section writes nothing).  ``body`` is
+    written between the markers with exactly one line break after it.
+
+    Returns
+    -------
+    bool
+        Whether the page was rewritten.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> page = Path(tempfile.mkdtemp()) / "page.md"
+    >>> _ = page.write_text("intro\n<!-- a -->\nold\n<!-- b -->\nrest\n")
+    >>> write_generated_section(page, "<!-- a -->", "<!-- b -->", "new\n\n")
+    True
+    >>> page.read_text()
+    'intro\n<!-- a -->\nnew\n<!-- b -->\nrest\n'
+    """
+    page = Path(page)
+    if not page.is_file():
+        return False
+    text = page.read_text(encoding="utf-8")
+    if begin not in text:
+        return False
+    head, rest = text.split(begin, 1)
+    tail = rest.split(end, 1)[1]
+    body = body.rstrip("\n")
+    with atomic_write(page) as handle:
+        handle.write(f"{head}{begin}\n{body}\n{end}{tail}")
+    return True

@@ -55,6 +55,23 @@ def add_light(name: str, illuminant: str | None, kind: str = "POINT"):
     return obj
 
 
+def top_down_cycles_view(scene, samples: int = 4, size: tuple[int, int] = (16, 8)):
+    """An orthographic camera looking down on the planes and a direct-light-only CPU Cycles."""
+    camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
+    camera.data.type = "ORTHO"
+    camera.data.ortho_scale = 4.4
+    camera.location = (0, 0, 5)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    scene.render.engine = "CYCLES"
+    scene.cycles.device = "CPU"
+    scene.cycles.samples = samples
+    scene.cycles.use_denoising = False
+    scene.cycles.max_bounces = 0
+    scene.render.resolution_x, scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+
+
 def bsdf(material):
     """The Principled BSDF node of ``material``."""
     return next(n for n in material.node_tree.nodes if n.bl_idname == "ShaderNodeBsdfPrincipled")

@@ -30,19 +30,7 @@ for name, x in (("red", -1.05), ("gold", 1.05)):
     node.inputs["Roughness"].default_value = 0.5 if name == "gold" else 1.0
 for name, illuminant, location in (("key", "A", (0.5, -0.5, 2)), ("fill", "FL2", (1.8, 0.6, 2))):
     common.add_light(name, illuminant).location = location
-camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
-camera.data.type = "ORTHO"
-camera.data.ortho_scale = 4.4
-camera.location = (0, 0, 5)
-scene.collection.objects.link(camera)
-scene.camera = camera
-scene.render.engine = "CYCLES"
-scene.cycles.device = "CPU"
-scene.cycles.samples = 4
-scene.cycles.use_denoising = False
-scene.cycles.max_bounces = 0
-scene.render.resolution_x, scene.render.resolution_y = 16, 8
-scene.render.resolution_percentage = 100
+common.top_down_cycles_view(scene)
 settings = scene.render.image_settings
 if hasattr(settings, "media_type"):  # 5.x: multilayer is a media type
     settings.media_type = "MULTI_LAYER_IMAGE"

@@ -30,19 +30,7 @@ for name, x in (("red", -1.05), ("gold", 1.05)):
         node.inputs["Specular IOR Level"].default_value = 0.0
 for name, illuminant, location in (("key", "A", (-2, 0, 3)), ("fill", "FL2", (2.5, 1, 2))):
     common.add_light(name, illuminant).location = location
-camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
-camera.data.type = "ORTHO"
-camera.data.ortho_scale = 4.4
-camera.location = (0, 0, 5)
-scene.collection.objects.link(camera)
-scene.camera = camera
-scene.render.engine = "CYCLES"
-scene.cycles.device = "CPU"
-scene.cycles.samples = 4
-scene.cycles.use_denoising = False
-scene.cycles.max_bounces = 0
-scene.render.resolution_x, scene.render.resolution_y = 16, 8
-scene.render.resolution_percentage = 100
+common.top_down_cycles_view(scene)
 ops = bpy.ops.sharprgb
 steps = {
     "load": common.attempt(ops.load_palette, directory=sys.argv[2]),

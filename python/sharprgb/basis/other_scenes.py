@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import re
 import shutil
 import tempfile
 import time
@@ -31,7 +30,7 @@ from importlib import metadata, resources
 from pathlib import Path
 
 from sharprgb.basis.candidates import LABELS
-from sharprgb.io_utils import atomic_write
+from sharprgb.io_utils import atomic_write, write_generated_section
 
 __all__ = ["FIT", "SCENES", "RUNS", "FOLDER", "validate_arguments", "inputs_digest",
            "render_other_scenes", "keep_run", "path_model_arguments", "path_model",
@@ -296,9 +295,6 @@ def section_markdown(results: dict[str, dict[str, dict]], log: dict[str, dict],
     return "\n".join(lines)
 
 
-def _replace(text: str, body: str) -> str:
-    pattern = re.compile(re.escape(_BEGIN) + r".*?" + re.escape(_END), re.DOTALL)
-    return pattern.sub(lambda _: f"{_BEGIN}\n{body}{_END}", text)
 
 
 def committed_results(docs: str | Path) -> tuple[dict[str, dict[str, dict]], dict,
@@ -321,10 +317,7 @@ def write_other_scenes_doc(docs: str | Path, render: bool = True) -> list[Path]:
         with atomic_write(digest) as handle:
             handle.write(inputs_digest(docs) + "\n")
         written.append(digest)
-    page = docs / "spaces.md"
-    text = page.read_text(encoding="utf-8")
-    if _BEGIN in text:
-        with atomic_write(page) as handle:
-            handle.write(_replace(text, section_markdown(*committed_results(docs))))
-        written.append(page)
+    if write_generated_section(docs / "spaces.md", _BEGIN, _END,
+                               section_markdown(*committed_results(docs))):
+        written.append(docs / "spaces.md")
     return written

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sharprgb.io_utils import atomic_write
+from sharprgb.io_utils import atomic_write, write_generated_section
 from sharprgb.render.doc_gi import inputs_digest as gi_inputs_digest
 
 __all__ = ["FOCUS_SETTINGS", "FOCUS_BEGIN", "FOCUS_END", "FOLDER", "inputs_digest",
@@ -415,17 +415,8 @@ def write_focus_doc(docs: str | Path = "docs", settings: dict = FOCUS_SETTINGS) 
     with atomic_write(folder / "inputs.sha256") as handle:
         handle.write(inputs_digest(settings, docs) + "\n")
     written.append(folder / "inputs.sha256")
-    page = docs / "validation.md"
-    if page.is_file():
-        text = page.read_text(encoding="utf-8")
-        if FOCUS_BEGIN in text:
-            text = _replace(text, table)
-            with atomic_write(page) as handle:
-                handle.write(text)
-            written.append(page)
+    if write_generated_section(docs / "validation.md", FOCUS_BEGIN, FOCUS_END, table):
+        written.append(docs / "validation.md")
     return written
 
 
-def _replace(text: str, body: str) -> str:
-    head, rest = text.split(FOCUS_BEGIN, 1)
-    return f"{head}{FOCUS_BEGIN}\n{body}{FOCUS_END}{rest.split(FOCUS_END, 1)[1]}"
