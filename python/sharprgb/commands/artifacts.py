@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 from pathlib import Path
 
 PARTS = (
@@ -21,6 +22,18 @@ PARTS = (
     "basis-figures",
     "basis-other-scenes",
 )
+
+#: The parts written by one ``write_…(docs)`` function each (module, function), in PARTS'
+#: order; imported only when asked for (they pull in Mitsuba, bpy or matplotlib).
+DOC_WRITERS = {
+    "validation-figures": ("sharprgb.render.doc_figures", "write_validation_doc_figures"),
+    "validation-gi": ("sharprgb.render.doc_gi", "write_gi_doc"),
+    "validation-gi-focus": ("sharprgb.render.doc_gi_focus", "write_focus_doc"),
+    "cycles-figures": ("sharprgb.render.cycles.doc_figures", "write_cycles_doc"),
+    "specular-study": ("sharprgb.render.specular_study", "write_specular_doc"),
+    "basis-figures": ("sharprgb.basis.doc_figures", "write_basis_doc"),
+    "basis-other-scenes": ("sharprgb.basis.other_scenes", "write_other_scenes_doc"),
+}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -88,39 +101,8 @@ def run(args: argparse.Namespace) -> int:
         status = main(["texture", "luts", "--output", str(root / "luts" / "textures")])
         if status:
             return status
-    if "validation-figures" in parts:
-        from sharprgb.render.doc_figures import write_validation_doc_figures
-
-        for path in write_validation_doc_figures(root / "docs"):
-            print(path)
-    if "validation-gi" in parts:
-        from sharprgb.render.doc_gi import write_gi_doc
-
-        for path in write_gi_doc(root / "docs"):
-            print(path)
-    if "validation-gi-focus" in parts:
-        from sharprgb.render.doc_gi_focus import write_focus_doc
-
-        for path in write_focus_doc(root / "docs"):
-            print(path)
-    if "cycles-figures" in parts:
-        from sharprgb.render.cycles.doc_figures import write_cycles_doc
-
-        for path in write_cycles_doc(root / "docs"):
-            print(path)
-    if "specular-study" in parts:
-        from sharprgb.render.specular_study import write_specular_doc
-
-        for path in write_specular_doc(root / "docs"):
-            print(path)
-    if "basis-figures" in parts:
-        from sharprgb.basis.doc_figures import write_basis_doc
-
-        for path in write_basis_doc(root / "docs"):
-            print(path)
-    if "basis-other-scenes" in parts:
-        from sharprgb.basis.other_scenes import write_other_scenes_doc
-
-        for path in write_other_scenes_doc(root / "docs"):
-            print(path)
+    for part, (module, function) in DOC_WRITERS.items():
+        if part in parts:
+            for path in getattr(importlib.import_module(module), function)(root / "docs"):
+                print(path)
     return 0
