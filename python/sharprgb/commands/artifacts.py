@@ -18,6 +18,7 @@ PARTS = (
     "validation-gi",
     "validation-gi-focus",
     "cycles-figures",
+    "cycles-light-groups",
     "specular-study",
     "basis-figures",
     "basis-other-scenes",
@@ -30,6 +31,7 @@ DOC_WRITERS = {
     "validation-gi": ("sharprgb.render.doc_gi", "write_gi_doc"),
     "validation-gi-focus": ("sharprgb.render.doc_gi_focus", "write_focus_doc"),
     "cycles-figures": ("sharprgb.render.cycles.doc_figures", "write_cycles_doc"),
+    "cycles-light-groups": ("sharprgb.render.cycles.groups_study", "write_groups_doc"),
     "specular-study": ("sharprgb.render.specular_study", "write_specular_doc"),
     "basis-figures": ("sharprgb.basis.doc_figures", "write_basis_doc"),
     "basis-other-scenes": ("sharprgb.basis.other_scenes", "write_other_scenes_doc"),
@@ -49,6 +51,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
             "few minutes), docs/images/validation-gi-focus/ (the focused high-spp GI study, "
             "about six minutes), docs/images/blender/ (Cycles renders, about two minutes), "
+            "docs/images/blender/light-groups/ (the add-on's Set Up Light Groups compositor "
+            "against the spectral reference, bpy 5.0.1 and 4.2.23, about two minutes), "
             "docs/images/specular/ with the colored-specular table of docs/validation.md "
             "(gold before and after in pyrender, Mitsuba and Cycles, a few minutes), "
             "docs/images/spaces/ with the tables of docs/spaces.md, and "
