@@ -541,6 +541,8 @@ def test_light_groups_switch_the_physical_conductor_per_layer(version, extension
             for entry in document["materials"]:
                 if entry["name"] == "gold":
                     entry["conductor"] = None
+                    for group in entry.get("groups", {}).values():  # its light-group values
+                        group["conductor"] = None
         (unfitted / f"{name}_sharp.json").write_text(json.dumps(document))
     result = _blender(version, "addon_conductor_light_groups.py", extension_zip, palette_dir,
                       out, unfitted, tmp_path=tmp_path)

@@ -76,23 +76,28 @@ def test_validate_images_reproduce_its_rows(results):
         assert run["validate_rows"]["groups"]["p50"] < 1e-3  # single-lamp renders: exact
 
 
-@pytest.mark.parametrize("version", sorted(GROUPS_SETTINGS["blender"]))
-def test_sharp_addon_matches_the_numpy_sum_and_beats_one_dominant(results, version):
-    run = next(r for r in _runs(results, "sharp") if r["blender"].startswith(version))
-    addon = run["addon"]["non_metal"]["p98"]
-    numpy_sum = run["validate_groups_A_white"]["non_metal"]["p98"]
-    dominant = run["validate_dominant"]["non_metal"]["p98"]
-    noise = run["noise"]["non_metal"]["p98"]
-    assert noise > 0.05  # two seeds differ: the noise is measured, not assumed
-    assert abs(addon - numpy_sum) < noise
-    assert dominant - addon > noise
-    # At four times the samples the compositor meets the numpy sum (within validate's noise).
-    check = run["addon_check_spp"]["non_metal"]["p98"]
-    assert abs(check - numpy_sum) < run["validate_noise"]["all"]["p98"]
-    # Both whites tell the same story: the numpy sum at its own (combined) white, and the
-    # add-on brought there, differ by less than the noise too.
-    assert abs(run["addon_combined_white"]["non_metal"]["p98"]
-               - run["validate_groups"]["non_metal"]["p98"]) < noise
+def _run_ids(results) -> list[str]:
+    return [f"{run['blender']} {run['space']}" for run in results["runs"]]
+
+
+def test_addon_matches_the_numpy_sum_and_beats_one_dominant_in_every_space(results):
+    assert {run["space"] for run in results["runs"]} >= {"sharp", "acescg", "rec2020"}
+    for run, label in zip(results["runs"], _run_ids(results), strict=True):
+        addon = run["addon"]["non_metal"]["p98"]
+        numpy_sum = run["validate_groups_A_white"]["non_metal"]["p98"]
+        dominant = run["validate_dominant"]["non_metal"]["p98"]
+        noise = run["noise"]["non_metal"]["p98"]
+        assert noise > 0.05, label  # two seeds differ: the noise is measured, not assumed
+        assert abs(addon - numpy_sum) < noise, label
+        assert dominant - addon > noise, label
+        # At four times the samples the compositor meets the numpy sum (within validate's
+        # noise).
+        check = run["addon_check_spp"]["non_metal"]["p98"]
+        assert abs(check - numpy_sum) < run["validate_noise"]["all"]["p98"], label
+        # Both whites tell the same story: the numpy sum at its own (combined) white, and
+        # the add-on brought there, differ by less than the noise too.
+        assert abs(run["addon_combined_white"]["non_metal"]["p98"]
+                   - run["validate_groups"]["non_metal"]["p98"]) < noise, label
 
 
 @pytest.mark.parametrize("version", sorted(GROUPS_SETTINGS["blender"]))
@@ -115,14 +120,13 @@ def test_the_median_error_is_sampling_and_not_seen_by_two_seeds(results):
         assert run["addon_check_spp"]["non_metal"]["p50"] < median / 2  # yet it falls with spp
 
 
-def test_outside_sharp_gold_stays_off_at_more_samples(results):
-    others = [run for run in results["runs"] if run["space"] != "sharp"]
-    assert others, "the study measures ACEScg and Rec.2020 in 5.0.1"
-    for run in others:
+def test_gold_meets_the_numpy_sum_at_more_samples_in_every_space(results):
+    """The palettes' light-group values make the groups exact outside Sharp too.
+
+    Without them (each spectrum's plain palette under lamps colored for A) gold's median
+    stayed 0.4-0.5 above the numpy sum in ACEScg and Rec.2020 at four times the samples.
+    """
+    for run, label in zip(results["runs"], _run_ids(results), strict=True):
         gap = run["addon_check_spp"]["gold"]["p50"] - run["validate_groups_A_white"]["gold"][
             "p50"]
-        assert gap > 0.2, run["space"]
-    for run in _runs(results, "sharp"):
-        gap = run["addon_check_spp"]["gold"]["p50"] - run["validate_groups_A_white"]["gold"][
-            "p50"]
-        assert gap < 0.1, run["blender"]
+        assert gap < 0.1, label

@@ -105,7 +105,8 @@ def test_csv_round_trips_exactly(written):
 
 
 def _validate(instance, schema, where="$"):
-    """The subset of JSON Schema the palette schema uses: type, const, enum, required, items."""
+    """The subset of JSON Schema the palette schema uses: type, const, enum, required, items,
+    oneOf, additionalProperties."""
     kinds = {
         "object": dict,
         "array": list,
@@ -123,12 +124,26 @@ def _validate(instance, schema, where="$"):
         assert any(
             isinstance(instance, kinds[t]) and not (t != "null" and instance is True) for t in types
         ), f"{where}: {instance!r} is not {types}"
+    if "oneOf" in schema:
+        passed = 0
+        for option in schema["oneOf"]:
+            try:
+                _validate(instance, option, where)
+            except AssertionError:
+                continue
+            passed += 1
+        assert passed == 1, f"{where}: {instance!r} matches {passed} of oneOf"
     if isinstance(instance, dict):
         for key in schema.get("required", []):
             assert key in instance, f"{where}: missing {key}"
         for key, sub in schema.get("properties", {}).items():
             if key in instance:
                 _validate(instance[key], sub, f"{where}.{key}")
+        extra = schema.get("additionalProperties")
+        if isinstance(extra, dict):
+            for key, value in instance.items():
+                if key not in schema.get("properties", {}):
+                    _validate(value, extra, f"{where}.{key}")
     if isinstance(instance, list) and "items" in schema:
         assert len(instance) >= schema.get("minItems", 0), where
         assert len(instance) <= schema.get("maxItems", 10**9), where
@@ -142,6 +157,19 @@ def test_json_follows_its_schema_and_round_trips_exactly(written):
     _validate(document, PALETTE_JSON_SCHEMA)
     with pytest.raises(AssertionError):  # the validator can fail
         _validate({**document, "schema_version": 2}, PALETTE_JSON_SCHEMA)
+    # With --secondary, each swatch's light-group values (metals with their conductor fit).
+    from sharprgb.palette.compute import compute_palette
+    from sharprgb.palette.materials import gather_materials
+    from sharprgb.palette.tabular import palette_document
+
+    grouped = json.loads(json.dumps(palette_document(compute_palette(
+        gather_materials(["colorchecker", "gold"]), "FL2", "acescg", secondary=["A"]))))
+    _validate(grouped, PALETTE_JSON_SCHEMA)
+    gold = grouped["materials"][-1]
+    assert gold["name"] == "gold" and gold["groups"]["A"]["conductor"] is not None
+    gold["groups"]["A"]["conductor"] = {"ior": [1, 1, 1]}  # no extinction: not a conductor
+    with pytest.raises(AssertionError, match="matches 0 of oneOf"):
+        _validate(grouped, PALETTE_JSON_SCHEMA)
     values = np.array([m["rgb"] for m in document["materials"]])
     assert np.array_equal(values, palette.rgb)
     provenance = document["provenance"]

@@ -272,7 +272,12 @@ def light_colors(
     adaptation = adaptation_matrix(dominant, display_white, cat, observer, space_)
     to_space = space_.matrix_from_XYZ_D65 @ adaptation
     dominant_rgb = to_space @ white_XYZ(dominant, observer)
-    return (whites @ to_space.T) / dominant_rgb
+    colors = (whites @ to_space.T) / dominant_rgb
+    # The dominant is white exactly: the matrix product above and the one of dominant_rgb
+    # may round differently (BLAS picks its kernels by CPU and shape).
+    name = get_illuminant(dominant).name
+    colors[[get_illuminant(i).name == name for i in illuminants]] = 1.0
+    return colors
 
 
 def light_group_transform(

@@ -14,9 +14,13 @@ spectrum, summed.  In Blender this is, per illuminant ``L`` of the tagged lamps:
   Extinction the same way (``sharprgb_<material>_ior``, ``sharprgb_<material>_extinction``):
   the per-channel n, k fitted to the Fresnel curve prefiltered for ``L``;
 * the lamps colored for the scene's dominant illuminant ``D`` (the dominant white, the others
-  relative): in Linear Sharp RGB, von Kries is diagonal, so a material balanced for ``L``
-  times lamp ``L``'s color relative to ``D`` equals the material balanced for ``D`` — every
-  group is white-balanced to the same display white;
+  relative), and each group's materials taken from the palette's light-group values for
+  ``D`` (``groups.D`` of each swatch, written by ``sharprgb palette --secondary D``:
+  ``(T_D · T_L⁻¹ · rgb) / lamp`` per channel, :mod:`sharprgb.palette.groups`), so that a
+  group color times lamp ``L``'s color is the material under ``L`` balanced for ``D`` — every
+  group is white-balanced to the same display white, in any working space.  (In Linear
+  Sharp RGB von Kries is diagonal and the group values equal the plain ones; palettes without
+  them are used as they are, exact there only, and the operator says so.)
 * the compositor summing the groups' light-group passes into the output (4.x: the scene's
   node tree and Composite; 5.x: a compositing node group).
 
@@ -258,6 +262,7 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
     if not materials:
         raise EditError("no material shows a swatch: apply the palette first")
     values: dict[str, dict[str, tuple]] = {}
+    approximate: set[str] = set()  # palettes without group values for this dominant
     for illuminant, palette in group_palettes.items():
         converter: Converter = converter_for(palette)
         values[illuminant] = {}
@@ -266,6 +271,11 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
                 raise EditError(f'the palette for {illuminant} ({palette.where}) has no '
                                 f'swatch "{swatch}" (material "{material.name}")')
             entry = palette.swatches[swatch]
+            if illuminant != dominant.illuminant:
+                if dominant.illuminant in entry["groups"]:
+                    entry = {**entry, **entry["groups"][dominant.illuminant]}
+                else:
+                    approximate.add(palette.where)
             values[illuminant][attribute_name(material.name)] = converter.color(entry["rgb"])
             if metal:
                 values[illuminant][attribute_name(material.name, tint=True)] = (
@@ -287,5 +297,10 @@ def plan_light_groups(bpy, scene, palettes: PaletteSet, dominant: Palette,
     groups = ", ".join(f"{name} ({len(objs)} lamps)" for name, objs in lamps_by_group.items())
     conductors = sum(conductor is not None for *_, conductor in materials)
     switched = f" ({conductors} Physical Conductors)" if conductors else ""
+    caveat = ""
+    if approximate:
+        caveat = (f"; {', '.join(sorted(approximate))} carry no light-group colors for "
+                  f"{dominant.illuminant} (palettes of an older sharprgb): exact in Linear "
+                  "Sharp RGB only — remake them with sharprgb palette --secondary")
     return edits, (f"light groups for {groups}; {len(materials)} materials{switched}; lamps "
-                   f"set for dominant {dominant.illuminant}")
+                   f"set for dominant {dominant.illuminant}{caveat}")

@@ -80,6 +80,28 @@ def _conductor(value, where, field) -> dict | None:
     return {"ior": ior, "extinction": extinction}
 
 
+def _groups(value, kind: str, where: str, field: str) -> dict[str, dict]:
+    """A swatch's optional light-group values ``{dominant: {"rgb", "f82_tint", "conductor"}}``."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise _fail(where, field, "must be an object keyed by illuminant name")
+    groups = {}
+    for dominant, entry in value.items():
+        at = f"{field}.{dominant}"
+        if not isinstance(entry, dict):
+            raise _fail(where, at, "must be an object with rgb, f82_tint and conductor")
+        tint = conductor = None
+        if kind == "metal":
+            tint = _triple(_get(entry, "f82_tint", where, f"{at}.f82_tint"),
+                           where, f"{at}.f82_tint")
+            conductor = _conductor(entry.get("conductor"), where, f"{at}.conductor")
+        groups[str(dominant)] = {"rgb": _triple(_get(entry, "rgb", where, f"{at}.rgb"),
+                                                where, f"{at}.rgb"),
+                                 "f82_tint": tint, "conductor": conductor}
+    return groups
+
+
 class Palette:
     """One palette file: its dominant illuminant, space, swatches and light colors.
 
@@ -92,9 +114,11 @@ class Palette:
     matrix_from_XYZ_D65
         3×3 matrix from CIE XYZ (D65 display white) to the space.
     swatches
-        ``{name: {"kind", "rgb", "f82_tint", "conductor"}}`` (``f82_tint`` ``None`` except
-        for metals; ``conductor`` a metal's fitted per-channel ``{"ior", "extinction"}`` in
-        the palette's space, ``None`` where the palette has none).
+        ``{name: {"kind", "rgb", "f82_tint", "conductor", "groups"}}`` (``f82_tint`` ``None``
+        except for metals; ``conductor`` a metal's fitted per-channel ``{"ior",
+        "extinction"}`` in the palette's space, ``None`` where the palette has none;
+        ``groups``: per dominant illuminant, the same values for this palette's light group
+        when that illuminant dominates, ``{}`` in palettes made without ``--secondary``).
     lights
         ``{illuminant name: rgb}``: lamp colors with this palette's illuminant dominant.
     """
@@ -152,7 +176,9 @@ class Palette:
                                where, f"{field}.f82_tint")
                 conductor = _conductor(entry.get("conductor"), where, f"{field}.conductor")
             self.swatches[name] = {"kind": kind, "rgb": rgb, "f82_tint": tint,
-                                   "conductor": conductor}
+                                   "conductor": conductor,
+                                   "groups": _groups(entry.get("groups"), kind, where,
+                                                     f"{field}.groups")}
         lights = _field(document, "lights", where)
         if not isinstance(lights, list):
             raise _fail(where, "lights", "must be a list")

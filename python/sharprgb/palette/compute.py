@@ -16,6 +16,7 @@ from sharprgb import __version__
 from sharprgb.colorimetry import display_white_XYZ, grid_report, observer_name, white_XYZ
 from sharprgb.conductor_fit import FIT_COS, fit_conductor
 from sharprgb.illuminants import Illuminant, get_illuminant
+from sharprgb.palette.groups import GroupColors, group_transform, to_group
 from sharprgb.palette.materials import MaterialSet
 from sharprgb.palette.metal_tints import COS_82, f82_tint, gulbrandsen_edge_color
 from sharprgb.palette.rgb_inputs import RGB_METHODS
@@ -73,6 +74,9 @@ class Palette:
         Mitsuba and pbrt take), and the fit's cos θ-weighted RMS; NaN for others.
     lights
         The dominant light (white) and any secondary lights, relative to it.
+    groups
+        Per secondary illuminant ``D`` (by name): the materials for this illuminant's light
+        group when ``D`` is the scene's dominant (:mod:`sharprgb.palette.groups`).
     grids
         One sentence per wavelength grid on how it was integrated.
     """
@@ -95,6 +99,7 @@ class Palette:
     conductor_ior: np.ndarray | None = None
     conductor_extinction: np.ndarray | None = None
     conductor_rms: np.ndarray | None = None
+    groups: dict[str, GroupColors] = field(default_factory=dict)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -269,6 +274,8 @@ def compute_palette(
     ior = np.full((count, 3), np.nan)
     extinction = np.full((count, 3), np.nan)
     fit_rms = np.full((count, 3), np.nan)
+    grazing_rgb = np.full((count, 3), np.nan)
+    fresnel_rgb: dict[int, np.ndarray] = {}
     grids = []
     for wavelengths, indices, values in materials.spectral_groups():
         prefilter = Prefilter.build(wavelengths, illuminant, space, display_white, cat, observer)
@@ -281,12 +288,13 @@ def compute_palette(
         for i in indices:
             grazing = materials.materials[i].grazing_reflectance
             if grazing is not None:
-                F82 = prefilter.apply(grazing)
-                tint[i] = f82_tint(rgb[i], F82)
-                edge[i] = gulbrandsen_edge_color(rgb[i], F82)
+                grazing_rgb[i] = prefilter.apply(grazing)
+                tint[i] = f82_tint(rgb[i], grazing_rgb[i])
+                edge[i] = gulbrandsen_edge_color(rgb[i], grazing_rgb[i])
             curve = materials.materials[i].fresnel_reflectance
             if curve is not None:
-                fit = fit_conductor(FIT_COS, prefilter.apply(curve), scale=False)
+                fresnel_rgb[i] = prefilter.apply(curve)
+                fit = fit_conductor(FIT_COS, fresnel_rgb[i], scale=False)
                 ior[i], extinction[i], fit_rms[i] = fit.eta, fit.k, fit.rms
     for i, material in enumerate(materials.materials):
         if not material.spectral:
@@ -294,6 +302,11 @@ def compute_palette(
                 material.rgb, material.rgb_space, space, display_white, cat, observer
             )
     lights = _lights(illuminant, secondary, space, display_white, cat, observer)
+    groups = {
+        light.name: _group_colors(illuminant, get_illuminant(light.name), space, display_white,
+                                  cat, observer, rgb, grazing_rgb, fresnel_rgb)
+        for light in lights if light.role == "secondary" and space.key != "xyz"
+    }
     return Palette(
         materials,
         illuminant,
@@ -313,7 +326,26 @@ def compute_palette(
         ior,
         extinction,
         fit_rms,
+        groups,
     )
+
+
+def _group_colors(illuminant, dominant, space, display_white, cat, observer, rgb, grazing_rgb,
+                  fresnel_rgb) -> GroupColors:
+    """The palette's materials for its illuminant's light group under ``dominant``."""
+    G, lamp = group_transform(illuminant, dominant, space, display_white, cat, observer)
+    group_rgb = to_group(rgb, G, lamp)
+    tint = np.full_like(rgb, np.nan)
+    metals = np.all(np.isfinite(grazing_rgb), axis=1)
+    for i in np.flatnonzero(metals):
+        tint[i] = f82_tint(group_rgb[i], to_group(grazing_rgb[i], G, lamp))
+    ior = extinction = fit_rms = None
+    if fresnel_rgb:
+        ior, extinction, fit_rms = (np.full_like(rgb, np.nan) for _ in range(3))
+        for i, curve in fresnel_rgb.items():
+            fit = fit_conductor(FIT_COS, to_group(curve, G, lamp), scale=False)
+            ior[i], extinction[i], fit_rms[i] = fit.eta, fit.k, fit.rms
+    return GroupColors(dominant, lamp, group_rgb, tint, ior, extinction, fit_rms)
 
 
 def _lights(illuminant, secondary, space, display_white, cat, observer) -> tuple[Light, ...]:

@@ -63,6 +63,17 @@ _TRIPLE_OR_NULL = {
     "maxItems": 3,
 }
 
+_CONDUCTOR = {
+    "oneOf": [
+        {"type": "null"},
+        {
+            "type": "object",
+            "required": ["ior", "extinction", "rms"],
+            "properties": {"ior": _TRIPLE, "extinction": _TRIPLE, "rms": _TRIPLE},
+        },
+    ]
+}
+
 #: JSON Schema (draft 2020-12) of a JSON palette.
 PALETTE_JSON_SCHEMA: dict = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
@@ -130,19 +141,22 @@ PALETTE_JSON_SCHEMA: dict = {
                     "gamut": {"enum": ["", "negative", "above-1", "negative+above-1"]},
                     "f82_tint": _TRIPLE_OR_NULL,
                     "edge_color": _TRIPLE_OR_NULL,
-                    "conductor": {
-                        "oneOf": [
-                            {"type": "null"},
-                            {
-                                "type": "object",
-                                "required": ["ior", "extinction", "rms"],
-                                "properties": {
-                                    "ior": _TRIPLE,
-                                    "extinction": _TRIPLE,
-                                    "rms": _TRIPLE,
-                                },
+                    "conductor": _CONDUCTOR,
+                    "groups": {
+                        "type": "object",
+                        "description": (
+                            "per secondary illuminant D: this material for the light group of "
+                            "the palette's illuminant when D dominates the scene"
+                        ),
+                        "additionalProperties": {
+                            "type": "object",
+                            "required": ["rgb", "f82_tint", "conductor"],
+                            "properties": {
+                                "rgb": _TRIPLE,
+                                "f82_tint": _TRIPLE_OR_NULL,
+                                "conductor": _CONDUCTOR,
                             },
-                        ]
+                        },
                     },
                 },
             },
@@ -176,8 +190,11 @@ def _triple(values: np.ndarray) -> list[float] | None:
     return [float(v) for v in values]
 
 
-def _conductor(palette: Palette, index: int) -> dict | None:
-    """A metal's fitted per-channel ``{"ior", "extinction", "rms"}``, else ``None``."""
+def _conductor(palette, index: int) -> dict | None:
+    """A metal's fitted per-channel ``{"ior", "extinction", "rms"}``, else ``None``.
+
+    ``palette``: a :class:`Palette` or one of its :class:`~sharprgb.palette.groups.GroupColors`.
+    """
     if palette.conductor_ior is None:
         return None
     ior = _triple(palette.conductor_ior[index])
@@ -185,6 +202,14 @@ def _conductor(palette: Palette, index: int) -> dict | None:
         return None
     return {"ior": ior, "extinction": _triple(palette.conductor_extinction[index]),
             "rms": _triple(palette.conductor_rms[index])}
+
+
+def _groups(palette: Palette, index: int) -> dict:
+    """Material ``index`` for its light group under each secondary illuminant."""
+    return {name: {"rgb": [float(v) for v in group.rgb[index]],
+                   "f82_tint": _triple(group.f82_tint[index]),
+                   "conductor": _conductor(group, index)}
+            for name, group in palette.groups.items()}
 
 
 def palette_document(palette: Palette, extra_provenance: dict | None = None) -> dict:
@@ -216,6 +241,7 @@ def palette_document(palette: Palette, extra_provenance: dict | None = None) -> 
                 "f82_tint": _triple(palette.f82_tint[i]),
                 "edge_color": _triple(palette.edge_color[i]),
                 "conductor": _conductor(palette, i),
+                **({"groups": _groups(palette, i)} if palette.groups else {}),
             }
         )
     lights = [
