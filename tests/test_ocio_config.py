@@ -67,6 +67,8 @@ def grid(low: float, high: float, n: int = 9) -> np.ndarray:
 
 
 _NUMBER = re.compile(r"-?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?")
+#: A CLF ``ProcessList`` id: OCIO's digest of the content, so it changes with any digit.
+_CONTENT_ID = re.compile(r'(<ProcessList\b[^>]*\bid=")[0-9a-f]{1,32}(")')
 
 
 def same_up_to_rounding(fresh: str, committed: str, atol: float) -> bool:
@@ -77,7 +79,10 @@ def same_up_to_rounding(fresh: str, committed: str, atol: float) -> bool:
     """
     if fresh == committed:
         return True
-    if _NUMBER.sub("#", fresh) != _NUMBER.sub("#", committed):
+    # A CLF's id is a digest of its numbers: it differs exactly when they do.
+    fresh, committed = (_CONTENT_ID.sub(r"\1#\2", text) for text in (fresh, committed))
+    # Numbers are printed right-aligned in columns: one digit more moves the spaces.
+    if (_NUMBER.sub("#", fresh).split() != _NUMBER.sub("#", committed).split()):
         return False
     a = np.array(_NUMBER.findall(fresh), dtype=np.float64)
     b = np.array(_NUMBER.findall(committed), dtype=np.float64)
@@ -488,7 +493,9 @@ def test_clashing_label_is_refused_by_the_library() -> None:
 
 
 def test_serialize_is_the_archived_text() -> None:
-    assert serialize(build_config()) == (COMMITTED / "config.ocio").read_text()
+    # Equal but for the last printed digit of a matrix entry on another CPU (BLAS kernels).
+    assert same_up_to_rounding(serialize(build_config()), (COMMITTED / "config.ocio").read_text(),
+                               1e-12)
 
 
 def test_interop_ids_from_profile_2_5_and_aliases_everywhere() -> None:

@@ -2,7 +2,9 @@
 
 ``sharprgb validate --backend cycles`` measures per-illuminant light groups by summing per-lamp
 renders in numpy; this study measures what an artist gets from the extension instead.  For the
-ward2002 scene under both lamps it writes one palette per lamp spectrum (A, FL2), runs
+ward2002 scene under both lamps it writes one palette per lamp spectrum (A, FL2; each
+swatch with its light-group values for the other lamp's dominance, as ``sharprgb palette
+--secondary`` writes them), runs
 :mod:`groups_job` in headless Blender (Load Palette, Apply Palette for the dominant A, Set Lamp
 Colors, Set Up Light Groups; Physical Conductor metals where Blender has the Metallic BSDF,
 F82 on 4.2), renders the compositor's output (seeds 0 and 1) and compares it with the pyrender
@@ -17,7 +19,7 @@ comparison each image is also taken to the other white (one exact 3×3 von Kries
 
 ``sharprgb artifacts --only cycles-light-groups`` writes ``docs/images/blender/light-groups/``
 (``results.json``, ``groups.png``, ``inputs.sha256``) and the generated table of
-docs/blender.md.
+docs/blender.md (the table and picture: :mod:`~sharprgb.render.cycles.groups_report`).
 """
 
 from __future__ import annotations
