@@ -17,6 +17,7 @@ PARTS = (
     "validation-figures",
     "validation-gi",
     "validation-gi-focus",
+    "validation-gi-final",
     "cycles-figures",
     "cycles-light-groups",
     "specular-study",
@@ -30,6 +31,7 @@ DOC_WRITERS = {
     "validation-figures": ("sharprgb.render.doc_figures", "write_validation_doc_figures"),
     "validation-gi": ("sharprgb.render.doc_gi", "write_gi_doc"),
     "validation-gi-focus": ("sharprgb.render.doc_gi_focus", "write_focus_doc"),
+    "validation-gi-final": ("sharprgb.render.doc_gi_final", "write_final_doc"),
     "cycles-figures": ("sharprgb.render.cycles.doc_figures", "write_cycles_doc"),
     "cycles-light-groups": ("sharprgb.render.cycles.groups_study", "write_groups_doc"),
     "specular-study": ("sharprgb.render.specular_study", "write_specular_doc"),
@@ -50,7 +52,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "minutes), docs/images/validation/ with the results table of "
             "docs/validation.md, docs/images/validation-gi/ (the path-traced table, a "
             "few minutes), docs/images/validation-gi-focus/ (the focused high-spp GI study, "
-            "about six minutes), docs/images/blender/ (Cycles renders, about two minutes), "
+            "about six minutes), docs/images/validation-gi-final/ (the final-quality GI table, "
+            "128² at the noise-floor target: about an hour on 2 cores), docs/images/blender/ "
+            "(Cycles renders, about two minutes), "
             "docs/images/blender/light-groups/ (the add-on's Set Up Light Groups compositor "
             "against the spectral reference, bpy 5.0.1 and 4.2.23, about two minutes), "
             "docs/images/specular/ with the colored-specular table of docs/validation.md "

@@ -75,7 +75,7 @@ def _run(settings: dict, max_depth: int, sink=None):
                           backend=backend, adapt_in=settings["adapt_in"], image_sink=sink)
 
 
-def _bars(result, direct, path: Path) -> None:
+def _bars(result, direct, path: Path, direct_label: str = "direct only (depth 2)") -> None:
     """Fig. 7 bars: GI per space, the paper's values (black) and direct-only ones (grey)."""
     import matplotlib
 
@@ -84,10 +84,10 @@ def _bars(result, direct, path: Path) -> None:
 
 
     with plt.rc_context({"font.size": 8}):
-        _draw_bars(plt, result, direct, path)
+        _draw_bars(plt, result, direct, path, direct_label)
 
 
-def _draw_bars(plt, result, direct, path: Path) -> None:
+def _draw_bars(plt, result, direct, path: Path, direct_label: str) -> None:
     import numpy as np
 
     from sharprgb.render.report_table import label
@@ -105,7 +105,7 @@ def _draw_bars(plt, result, direct, path: Path) -> None:
             axis.bar(positions, values, width, label=label(space), color=colors(j))
             ours = [getattr(direct.row(*g, space), f"de94_{percentile}") for g in groups]
             axis.scatter(positions, ours, marker="o", s=9, color="0.45", zorder=3,
-                         label="direct only (depth 2)" if j == 0 else None)
+                         label=direct_label if j == 0 else None)
             paper = [PAPER_TABLE1.get(g, {}).get(space) for g in groups]
             xs = [x for x, p in zip(positions, paper, strict=True) if p is not None]
             ys = [p[0 if percentile == "p50" else 1] for p in paper if p is not None]
