@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -31,6 +32,27 @@ def assert_same_picture(fresh_path: Path, committed_path: Path, message: str) ->
     assert differing < 1e-3, message
 
 
+#: A printed rounding residue ("exact" to 5.3e-13): its digits depend on the CPU's BLAS.
+_RESIDUE = re.compile(r"\b\d(?:\.\d+)?e-1\d\b")
+
+
+def same_text_up_to_residues(fresh: str, committed: str) -> bool:
+    """Equal texts, except that numbers below 1e-9 only need to be below 1e-9 in both.
+
+    >>> same_text_up_to_residues("worst 5.3e-13, ok", "worst 5.7e-13, ok")
+    True
+    >>> same_text_up_to_residues("worst 5.3e-13", "worst 5.3e-03")
+    False
+    """
+    return _RESIDUE.sub("<1e-9", fresh) == _RESIDUE.sub("<1e-9", committed)
+
+
+def test_same_text_up_to_residues_can_fail():
+    assert same_text_up_to_residues("a 5.3e-13 b", "a 6.1e-13 b")
+    assert not same_text_up_to_residues("a 5.3e-13 b", "a 5.3e-3 b")
+    assert not same_text_up_to_residues("a 0.1 b", "a 0.2 b")
+
+
 def test_validation_doc_figures_are_current(tmp_path):
     docs = tmp_path / "docs"
     docs.mkdir()
@@ -40,9 +62,10 @@ def test_validation_doc_figures_are_current(tmp_path):
         assert_same_picture(docs / "images/validation" / name,
                             DOCS / "images/validation" / name,
                             f"{name} is stale: run `make artifacts`")
-    assert (docs / "images/validation/table.md").read_text() == (
+    assert same_text_up_to_residues((docs / "images/validation/table.md").read_text(), (
         DOCS / "images/validation/table.md"
-    ).read_text(), "docs/images/validation/table.md is stale: run `make artifacts`"
-    assert (docs / "validation.md").read_text() == (DOCS / "validation.md").read_text(), (
+    ).read_text()), "docs/images/validation/table.md is stale: run `make artifacts`"
+    assert same_text_up_to_residues((docs / "validation.md").read_text(),
+                                    (DOCS / "validation.md").read_text()), (
         "the table in docs/validation.md is stale: run `make artifacts`"
     )
