@@ -20,6 +20,7 @@ import time
 import numpy as np
 
 from sharprgb.illuminants import get_illuminant
+from sharprgb.render.doc_gi_final import FINAL_SETTINGS
 from sharprgb.render.mitsuba.backend import QUALITY, MitsubaBackend, MitsubaSettings
 from sharprgb.render.mitsuba.scene_dict import (
     RGB_VARIANT,
@@ -113,12 +114,14 @@ def main() -> None:
     print(f"  new colors by parameter update: {update:.2f} s for {len(scene.lights)} lights "
           f"(first, with JIT: {warm:.2f} s); update / first: {update / warm:.2f}")
 
-    spp_reference, spp_rgb = QUALITY["final"]
     renders_rgb = _single_lamp_renders(scene)
-    projected = 4 * spp_reference * spectral + renders_rgb * spp_rgb * rgb
     print(f"  the GI table needs {renders_rgb} single-lamp RGB renders and 4 spectral ones")
-    print(f"  projected final table ({spp_reference}/{spp_rgb} spp): {projected / 60:.1f} min "
-          f"of rendering (target 20 min)")
+    committed = (FINAL_SETTINGS["spp_reference"], FINAL_SETTINGS["spp_rgb"])
+    for label, (spp_reference, spp_rgb) in (("--quality final", QUALITY["final"]),
+                                            ("the committed final table", committed)):
+        projected = 4 * spp_reference * spectral + renders_rgb * spp_rgb * rgb
+        print(f"  projected {label} ({spp_reference}/{spp_rgb} spp): {projected / 60:.1f} min "
+              f"of rendering (target 20 min)")
 
     if args.table:
         settings = MitsubaSettings(resolution=args.resolution, spp_reference=2 * args.spp,

@@ -54,18 +54,34 @@ def final_summary(results: dict) -> str:
     >>> summary = final_summary({
     ...     "resolution": [128, 128], "spp": {"reference": 6144, "rgb": 2048},
     ...     "max_depth": 16,
-    ...     "noise_floor": {"de94_p50": 0.3, "de94_p98": 1.2, "de2000_p50": 0.3,
-    ...                     "de2000_p98": 1.1},
+    ...     "noise_floor": {"de94_p50": 0.41, "de94_p98": 1.2, "de2000_p50": 0.3,
+    ...                     "de2000_p98": 1.1,
+    ...                     "cases": [{"lighting": "fluorescent", "de94_p50": 0.41},
+    ...                               {"lighting": "tungsten", "de94_p50": 0.3}]},
     ...     "timings": {"total_s": 3600.0, "reference_s": 1200.0, "rgb_s": 2300.0},
     ...     "rows": [{}] * 87})
-    >>> "meets the target" in summary and "60 min" in summary
+    >>> summary.split("target: ")[1].split(". In")[0]
+    'p50 0.410 misses ≤ 0.4 (fluorescent; 0.30 for the other lightings); p98 1.20 meets ≤ 1.6'
+    >>> "60 min" in summary
     True
     """
     floor = results["noise_floor"]
     timings = results["timings"]
     width, height = results["resolution"]
-    met = all(floor[key] <= limit for key, limit in FLOOR_TARGET.items())
-    verdict = ("meets the target" if met else "misses the target")
+    checks = []
+    for key, limit in FLOOR_TARGET.items():
+        value = floor[key]
+        name = key.split("_")[1]
+        if value <= limit:
+            checks.append(f"{name} {value:.2f} meets ≤ {limit}")
+            continue
+        worse = [c["lighting"] for c in floor["cases"] if c[key] > limit]
+        others = [c[key] for c in floor["cases"] if c[key] <= limit]
+        spread = (f"{min(others):.2f}" if min(others) == max(others) else
+                  f"{min(others):.2f}-{max(others):.2f}") if others else ""
+        rest = f"; {spread} for the other lightings" if others else ""
+        checks.append(f"{name} {value:.3f} misses ≤ {limit} "
+                      f"({', '.join(dict.fromkeys(worse))}{rest})")
     return (
         f"{width}×{height} pixels, max depth {results['max_depth']}, "
         f"{results['spp']['reference']} spp per spectral reference and "
@@ -75,9 +91,9 @@ def final_summary(results: dict) -> str:
         f"{timings['rgb_s'] / 60:.0f} min). Noise floor (the reference against itself, "
         f"independent seeds; worst lighting): ΔE94 {floor['de94_p50']:.2f} / "
         f"{floor['de94_p98']:.2f}, ΔE2000 {floor['de2000_p50']:.2f} / "
-        f"{floor['de2000_p98']:.2f} (50 % / 98 %), which {verdict} of ≤ "
-        f"{FLOOR_TARGET['de94_p50']} / ≤ {FLOOR_TARGET['de94_p98']}. In each row the lowest "
-        "98th percentile is in bold, and so is every cell within that floor of it (a tie).\n")
+        f"{floor['de2000_p98']:.2f} (50 % / 98 %); against the target: "
+        f"{'; '.join(checks)}. In each row the lowest 98th percentile is in bold, and so is "
+        "every cell within that floor of it (a tie).\n")
 
 
 def _p98(rows: dict, lighting: str, method: str, dominant, space: str, adapt: str = "sharp"):
