@@ -27,8 +27,8 @@ from pathlib import Path
 
 from sharprgb.io_utils import atomic_write
 
-__all__ = ["GI_SETTINGS", "GI_TABLE_BEGIN", "GI_TABLE_END", "FOLDER", "inputs_digest",
-           "write_gi_doc"]
+__all__ = ["GI_SETTINGS", "GI_TABLE_BEGIN", "GI_TABLE_END", "FOLDER", "REPORT_FILES",
+           "inputs_digest", "render_gi_report", "write_gi_doc"]
 
 #: What the committed table is rendered with (width, samples per pixel, path depth).
 GI_SETTINGS = {"scene": "ward2002", "resolution": 64, "spp_reference": 512, "spp_rgb": 256,
@@ -127,28 +127,42 @@ def _draw_bars(plt, result, direct, path: Path, direct_label: str) -> None:
     plt.close(figure)
 
 
-def write_gi_doc(docs: str | Path = "docs", settings: dict = GI_SETTINGS) -> list[Path]:
-    """Render the GI table and its controls, and write them into ``docs`` (see module doc)."""
-    from sharprgb.render.doc_figures import replace_block
-    from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
-    from sharprgb.render.report_table import table_markdown
+#: What a docs folder keeps of the full-GI run's report: (report path, committed name).
+REPORT_FILES = (("figures/de94_both.png", "de94_both.png"),
+                ("figures/de94_tungsten.png", "de94_tungsten.png"),
+                ("images/reference_both_combined-white.png", "reference_both.png"),
+                ("results.json", "results.json"))
 
-    docs = Path(docs)
-    folder = docs / FOLDER
+
+def render_gi_report(settings: dict, folder: Path):
+    """Render the full-GI run of ``settings`` and keep :data:`REPORT_FILES` in ``folder``.
+
+    Returns ``(result, written paths)``.
+    """
+    from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
+
     folder.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     with tempfile.TemporaryDirectory() as temp:
         writer = ReportWriter(temp, DisplayPipeline(find_ocio_config(None)))
         result = _run(settings, settings["max_depth"], writer)
         writer.finish(result)
-        for source, name in (("figures/de94_both.png", "de94_both.png"),
-                             ("figures/de94_tungsten.png", "de94_tungsten.png"),
-                             ("images/reference_both_combined-white.png", "reference_both.png"),
-                             ("results.json", "results.json")):
+        for source, name in REPORT_FILES:
             with atomic_write(folder / name, "wb") as handle, \
                     open(Path(temp) / source, "rb") as data:
                 shutil.copyfileobj(data, handle)
             written.append(folder / name)
+    return result, written
+
+
+def write_gi_doc(docs: str | Path = "docs", settings: dict = GI_SETTINGS) -> list[Path]:
+    """Render the GI table and its controls, and write them into ``docs`` (see module doc)."""
+    from sharprgb.render.doc_figures import replace_block
+    from sharprgb.render.report_table import table_markdown
+
+    docs = Path(docs)
+    folder = docs / FOLDER
+    result, written = render_gi_report(settings, folder)
     direct = _run(settings, 2)
     table = table_markdown(result)
     for name, text in (("table.md", table), ("table_direct.md", table_markdown(direct))):

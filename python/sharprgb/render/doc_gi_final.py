@@ -21,12 +21,10 @@ controlled runs (depth 2, the swapped wall).
 
 from __future__ import annotations
 
-import shutil
-import tempfile
 from pathlib import Path
 
 from sharprgb.io_utils import atomic_write, write_generated_section
-from sharprgb.render.doc_gi import GI_SETTINGS, _bars, _run, inputs_digest
+from sharprgb.render.doc_gi import GI_SETTINGS, _bars, inputs_digest, render_gi_report
 
 __all__ = ["FINAL_SETTINGS", "FLOOR_TARGET", "FOLDER", "FINAL_BEGIN", "FINAL_END",
            "final_summary", "final_verdicts", "final_section", "write_final_section",
@@ -175,27 +173,13 @@ def _direct_table(settings: dict):
 
 def write_final_doc(docs: str | Path = "docs", settings: dict = FINAL_SETTINGS) -> list[Path]:
     """Render the final GI table and write it into ``docs`` (see the module docstring)."""
-    from sharprgb.render.report import DisplayPipeline, ReportWriter, find_ocio_config
     from sharprgb.render.report_table import table_markdown
 
     docs = Path(docs)
     folder = docs / FOLDER
-    folder.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
     # The cheap direct-light run first: a failure there costs seconds, not the hour below.
     direct = _direct_table(settings)
-    with tempfile.TemporaryDirectory() as temp:
-        writer = ReportWriter(temp, DisplayPipeline(find_ocio_config(None)))
-        result = _run(settings, settings["max_depth"], writer)
-        writer.finish(result)
-        for source, name in (("figures/de94_both.png", "de94_both.png"),
-                             ("figures/de94_tungsten.png", "de94_tungsten.png"),
-                             ("images/reference_both_combined-white.png", "reference_both.png"),
-                             ("results.json", "results.json")):
-            with atomic_write(folder / name, "wb") as handle, \
-                    open(Path(temp) / source, "rb") as data:
-                shutil.copyfileobj(data, handle)
-            written.append(folder / name)
+    result, written = render_gi_report(settings, folder)
     table = table_markdown(result)
     for name, text in (("table.md", table), ("table_direct.md", table_markdown(direct))):
         with atomic_write(folder / name) as handle:

@@ -37,6 +37,7 @@ import numpy as np
 
 from sharprgb.errors import SharpRGBError
 from sharprgb.io_utils import atomic_write, write_generated_section
+from sharprgb.render.cycles.backend import _read_exr  # the backend's reader of Cycles EXRs
 from sharprgb.render.cycles.groups_report import (
     BEGIN,
     END,
@@ -204,23 +205,6 @@ class _Comparison:
     def reference_A(self) -> np.ndarray:
         """The reference, display XYZ balanced from A."""
         return self._balanced("A")
-
-
-def _read_exr(path: Path, size: tuple[int, int]) -> np.ndarray:
-    """The EXR's RGB as (P, 3) float64, row 0 at the top."""
-    import OpenImageIO as oiio
-
-    image = oiio.ImageInput.open(str(path))
-    if image is None:
-        raise SharpRGBError(f"light-groups study: cannot read {path}: {oiio.geterror()}")
-    try:
-        pixels = image.read_image(format="float")
-    finally:
-        image.close()
-    width, height = size
-    if pixels is None or pixels.shape[:2] != (height, width):
-        raise SharpRGBError(f"light-groups study: {path} is not a {width}x{height} image")
-    return np.asarray(pixels[..., :3], dtype=np.float64).reshape(-1, 3)
 
 
 def _to_display(rgb: np.ndarray, space: str) -> np.ndarray:
