@@ -9,9 +9,7 @@ reference here is colour-science: ``sd_to_XYZ`` under ``L`` at 1 nm and its own 
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
 import colour
 import numpy as np
@@ -22,16 +20,11 @@ from sharprgb.palette.materials import gather_materials
 from sharprgb.palette.metal_tints import f82_tint
 from sharprgb.palette.tabular import PALETTE_JSON_SCHEMA, palette_document
 from sharprgb.spaces import get_space
-
-ADDON_DIR = Path(__file__).resolve().parents[1] / "python" / "sharprgb" / "blender"
+from test_blender_addon import _plain_module
 
 
 def _reader():
-    spec = importlib.util.spec_from_file_location(
-        "sharprgb_addon_palette_file_groups", ADDON_DIR / "palette_file.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return _plain_module("palette_file")
 
 
 @pytest.fixture(scope="module")

@@ -271,12 +271,11 @@ def light_colors(
         return whites
     adaptation = adaptation_matrix(dominant, display_white, cat, observer, space_)
     to_space = space_.matrix_from_XYZ_D65 @ adaptation
-    dominant_rgb = to_space @ white_XYZ(dominant, observer)
-    colors = (whites @ to_space.T) / dominant_rgb
-    # The dominant is white exactly: the matrix product above and the one of dominant_rgb
-    # may round differently (BLAS picks its kernels by CPU and shape).
-    name = get_illuminant(dominant).name
-    colors[[get_illuminant(i).name == name for i in illuminants]] = 1.0
+    dominant_white = white_XYZ(dominant, observer)
+    colors = (whites @ to_space.T) / (to_space @ dominant_white)
+    # The dominant is white exactly: the two matrix products above may round differently
+    # (BLAS picks its kernels by CPU and shape).
+    colors[np.all(whites == dominant_white, axis=1)] = 1.0
     return colors
 
 

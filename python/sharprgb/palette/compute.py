@@ -262,6 +262,7 @@ def compute_palette(
     ('white 9.5 (.05 D)', array([ 0.89,  0.89,  0.88]))
     """
     illuminant = get_illuminant(illuminant)
+    secondary = tuple(get_illuminant(s) for s in secondary)
     space = space if isinstance(space, ColorSpace) else get_space(space)
     get_cat(cat, space)
     observer_full = observer_name(observer)
@@ -303,9 +304,9 @@ def compute_palette(
             )
     lights = _lights(illuminant, secondary, space, display_white, cat, observer)
     groups = {
-        light.name: _group_colors(illuminant, get_illuminant(light.name), space, display_white,
-                                  cat, observer, rgb, grazing_rgb, fresnel_rgb)
-        for light in lights if light.role == "secondary" and space.key != "xyz"
+        light.name: _group_colors(illuminant, light, space, display_white, cat, observer, rgb,
+                                  grazing_rgb, fresnel_rgb)
+        for light in _others(illuminant, secondary) if space.key != "xyz"
     }
     return Palette(
         materials,
@@ -322,7 +323,7 @@ def compute_palette(
         edge,
         lights,
         tuple(grids),
-        {"cos_theta_edge": COS_82, "secondary": tuple(get_illuminant(s) for s in secondary)},
+        {"cos_theta_edge": COS_82, "secondary": secondary},
         ior,
         extinction,
         fit_rms,
@@ -348,12 +349,17 @@ def _group_colors(illuminant, dominant, space, display_white, cat, observer, rgb
     return GroupColors(dominant, lamp, group_rgb, tint, ior, extinction, fit_rms)
 
 
-def _lights(illuminant, secondary, space, display_white, cat, observer) -> tuple[Light, ...]:
-    others = []
+def _others(illuminant: Illuminant, secondary: Sequence[Illuminant]) -> list[Illuminant]:
+    """The secondary illuminants other than ``illuminant``, each once, in order."""
+    others: list[Illuminant] = []
     for light in secondary:
-        light = get_illuminant(light)
         if light.name != illuminant.name and light.name not in [o.name for o in others]:
             others.append(light)
+    return others
+
+
+def _lights(illuminant, secondary, space, display_white, cat, observer) -> tuple[Light, ...]:
+    others = _others(illuminant, secondary)
     if not others:
         return ()
     everything = [illuminant, *others]

@@ -24,8 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sharprgb.colorimetry import white_XYZ
 from sharprgb.illuminants import Illuminant
-from sharprgb.prefilter import adaptation_matrix, light_colors
+from sharprgb.prefilter import light_colors, light_group_transform
 from sharprgb.spaces import ColorSpace
 
 __all__ = ["GroupColors", "group_transform", "to_group"]
@@ -89,11 +90,10 @@ def group_transform(
     """
     if space.key == "xyz":
         raise ValueError("light groups need a white-balanced rendering space, not CIE XYZ")
-    to_space = space.matrix_from_XYZ_D65
-    balanced_for_illuminant = to_space @ adaptation_matrix(illuminant, display_white, cat,
-                                                           observer, space)
-    balanced_for_dominant = to_space @ adaptation_matrix(dominant, display_white, cat,
-                                                         observer, space)
+    balanced_for_illuminant, _ = light_group_transform(
+        illuminant, white_XYZ(illuminant, observer), space, display_white, cat, observer)
+    balanced_for_dominant, _ = light_group_transform(
+        illuminant, white_XYZ(dominant, observer), space, display_white, cat, observer)
     G = balanced_for_dominant @ np.linalg.inv(balanced_for_illuminant)
     lamp = light_colors([illuminant], dominant, space.key, display_white, cat, observer)[0]
     return G, lamp
